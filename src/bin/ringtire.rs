@@ -1,0 +1,367 @@
+//! `ringtire`: static shapes, modes and frequency responses of the ring tire model.
+
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
+use serde::Serialize;
+
+#[derive(Parser, Debug)]
+#[command(name = "ringtire", version, about = "Nonlinear rotating ring tire model (Vu, Duhamel, Abbadi, Yin, Gaudin)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Stationary (loaded, rotating) state: base displacement, hub forces, Newton log.
+    Static {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Print the Newton iteration log.
+        #[arg(long)]
+        verbose: bool,
+        /// Machine-readable JSON output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Eigenfrequencies and wave numbers about the stationary state.
+    Modes {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Number of modes (lowest frequencies first).
+        #[arg(long, default_value_t = 20)]
+        count: usize,
+        /// Base node free (as loaded) or held (radial and tangential displacement zero).
+        #[arg(long, default_value = "free")]
+        base: Base,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Frequency response: hub force per unit harmonic base force.
+    Frf {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        sweep: SweepArgs,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Every model parameter, SI units; defaults are the paper's load case (Table 2, p = 2.5 bar,
+/// Omega = 100 rad/s, 250 kg) at N = 128.
+#[derive(Args, Debug, Clone)]
+struct ModelArgs {
+    /// Young modulus E, Pa.
+    #[arg(long, default_value_t = 2.6611e9)]
+    youngs_modulus: f64,
+    /// Density rho, kg/m^3.
+    #[arg(long, default_value_t = 1160.7)]
+    density: f64,
+    /// Ring radius R, m.
+    #[arg(long, default_value_t = 0.285)]
+    radius: f64,
+    /// Tread beam thickness e, m.
+    #[arg(long, default_value_t = 0.01)]
+    thickness: f64,
+    /// Tread beam width b, m.
+    #[arg(long, default_value_t = 0.085)]
+    width: f64,
+    /// Poisson coefficient nu.
+    #[arg(long, default_value_t = 0.3)]
+    poisson: f64,
+    /// Radial sidewall stiffness kR, N/m^2.
+    #[arg(long, default_value_t = 4.35e6)]
+    k_r: f64,
+    /// Tangential sidewall stiffness ktheta, N/m^2.
+    #[arg(long, default_value_t = 3.19e5)]
+    k_theta: f64,
+    /// Inflation pressure p, Pa.
+    #[arg(long, default_value_t = 2.5e5, allow_negative_numbers = true)]
+    pressure: f64,
+    /// Rotation speed Omega, rad/s.
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+    omega: f64,
+    /// Vehicle load F at the base, N.
+    #[arg(long, default_value_t = 2452.5, allow_negative_numbers = true)]
+    load: f64,
+    /// Number of nodes N.
+    #[arg(long, default_value_t = 128)]
+    nodes: usize,
+    /// Discretisation scheme: staggered (converges, balances exactly) or collocated (the paper's).
+    #[arg(long, default_value = "staggered")]
+    scheme: Scheme,
+    /// Geometrically linear stationary state (one linear solve about the undeformed ring).
+    #[arg(long)]
+    linear: bool,
+}
+
+impl ModelArgs {
+    fn params(&self) -> RingParams {
+        RingParams {
+            E: self.youngs_modulus,
+            rho: self.density,
+            R: self.radius,
+            e: self.thickness,
+            b: self.width,
+            nu: self.poisson,
+            kR: self.k_r,
+            ktheta: self.k_theta,
+            p: self.pressure,
+            F: self.load,
+            Omega: self.omega,
+            nodes: self.nodes,
+        }
+    }
+
+    fn solve(&self) -> Result<(Ring, StationaryState), String> {
+        let ring = Ring::new(self.params(), self.scheme).map_err(|e| e.to_string())?;
+        let opts = NewtonOptions { linear: self.linear, ..Default::default() };
+        let state = ring.stationary(&opts).map_err(|e| e.to_string())?;
+        Ok((ring, state))
+    }
+}
+
+#[derive(Args, Debug, Clone)]
+struct SweepArgs {
+    /// First frequency, Hz.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    f_min: f64,
+    /// Last frequency, Hz.
+    #[arg(long, default_value_t = 400.0, allow_negative_numbers = true)]
+    f_max: f64,
+    /// Frequency step, Hz.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    df: f64,
+    /// Structural loss factor eta (K -> K (1 + i eta)).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    loss_factor: f64,
+    /// Rayleigh mass coefficient alphaM, 1/s.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    alpha_m: f64,
+    /// Rayleigh stiffness coefficient betaK, s.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    beta_k: f64,
+}
+
+impl SweepArgs {
+    fn frequencies(&self) -> Result<Vec<f64>, String> {
+        let (a, b, d) = (self.f_min, self.f_max, self.df);
+        if !(a.is_finite() && a >= 0.0) {
+            return Err(format!("--f-min = {a} Hz must be >= 0"));
+        }
+        if !(b.is_finite() && b >= a) {
+            return Err(format!("--f-max = {b} Hz must be >= --f-min = {a} Hz"));
+        }
+        if !(d.is_finite() && d > 0.0) {
+            return Err(format!("--df = {d} Hz must be > 0"));
+        }
+        let count = ((b - a) / d + 1e-9).floor() as usize + 1;
+        if count > 1_000_000 {
+            return Err(format!("{count} frequencies requested (at most 1000000)"));
+        }
+        Ok((0..count).map(|k| a + k as f64 * d).collect())
+    }
+
+    fn damping(&self) -> Damping {
+        Damping { loss_factor: self.loss_factor, alpha_m: self.alpha_m, beta_k: self.beta_k }
+    }
+}
+
+#[derive(Serialize)]
+struct StaticOut {
+    base_u_m: f64,
+    base_w_m: f64,
+    base_alpha_rad: f64,
+    hub_fx_n: f64,
+    hub_fz_n: f64,
+    load_n: f64,
+    newton_iterations: usize,
+    continuation_steps: usize,
+    residual: f64,
+    residual_relative: f64,
+    linear: bool,
+    scheme: Scheme,
+    nodes: usize,
+}
+
+#[derive(Serialize)]
+struct ModeOut {
+    index: usize,
+    frequency_hz: f64,
+    wave_number: usize,
+    growth_rate_per_s: f64,
+}
+
+#[derive(Serialize)]
+struct FrfOut {
+    frequency_hz: f64,
+    /// Vertical hub force per unit vertical base force: magnitude, dB re 1, phase in degrees.
+    zz_abs: f64,
+    zz_db: f64,
+    zz_phase_deg: f64,
+    /// Horizontal hub force per unit horizontal base force.
+    xx_abs: f64,
+    xx_db: f64,
+    xx_phase_deg: f64,
+    /// Horizontal hub force per unit vertical base force.
+    xz_abs: f64,
+    xz_db: f64,
+    xz_phase_deg: f64,
+}
+
+fn db(x: f64) -> f64 {
+    20.0 * x.log10()
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Static { model, verbose, json } => {
+            let (ring, st) = model.solve()?;
+            let [fx, fz] = ring.hub_force(&st.q);
+            let out = StaticOut {
+                base_u_m: st.q[0],
+                base_w_m: st.q[1],
+                base_alpha_rad: st.q[2],
+                hub_fx_n: fx,
+                hub_fz_n: fz,
+                load_n: ring.params().F,
+                newton_iterations: st.iterations,
+                continuation_steps: st.continuation_steps,
+                residual: st.residual,
+                residual_relative: st.residual_relative,
+                linear: st.linear,
+                scheme: ring.scheme(),
+                nodes: ring.nodes(),
+            };
+            if verbose {
+                eprintln!("{:>8} {:>4} {:>14} {:>14} {:>14}", "lambda", "it", "residual N/m", "relative", "increment");
+                for r in &st.log {
+                    eprintln!(
+                        "{:8.5} {:4} {:14.6e} {:14.6e} {:14.6e}",
+                        r.lambda, r.iteration, r.residual, r.residual_relative, r.increment
+                    );
+                }
+            }
+            if json {
+                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+            } else {
+                println!(
+                    "scheme              {:?}, N = {}, {}",
+                    out.scheme,
+                    out.nodes,
+                    if out.linear { "linear" } else { "nonlinear" }
+                );
+                println!("base u (radial)     {:+.6e} m", out.base_u_m);
+                println!("base w (tangential) {:+.6e} m", out.base_w_m);
+                println!("hub force x         {:+.6e} N", out.hub_fx_n);
+                println!("hub force z         {:+.6e} N (load {} N)", out.hub_fz_n, out.load_n);
+                println!(
+                    "Newton              {} iterations in {} continuation steps",
+                    out.newton_iterations, out.continuation_steps
+                );
+                println!("residual            {:.3e} N/m ({:.3e} relative)", out.residual, out.residual_relative);
+            }
+        }
+        Command::Modes { model, count, base, json } => {
+            if count == 0 || count > 2000 {
+                return Err(format!("--count = {count} must be in [1, 2000]"));
+            }
+            let (ring, st) = model.solve()?;
+            let modes = ring.linearise(&st).modes(count, base).map_err(|e| e.to_string())?;
+            let out: Vec<ModeOut> = modes
+                .iter()
+                .enumerate()
+                .map(|(k, m)| ModeOut {
+                    index: k + 1,
+                    frequency_hz: m.frequency_hz,
+                    wave_number: m.wave_number,
+                    growth_rate_per_s: m.growth_rate,
+                })
+                .collect();
+            if json {
+                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+            } else {
+                println!("{:>4} {:>12} {:>5} {:>14}", "#", "f [Hz]", "n", "Re(lambda) 1/s");
+                for m in &out {
+                    println!("{:4} {:12.4} {:5} {:14.3e}", m.index, m.frequency_hz, m.wave_number, m.growth_rate_per_s);
+                }
+            }
+        }
+        Command::Frf { model, sweep, json } => {
+            let freqs = sweep.frequencies()?;
+            let (ring, st) = model.solve()?;
+            let points = ring.linearise(&st).frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?;
+            let out: Vec<FrfOut> = points
+                .iter()
+                .map(|p| {
+                    let (zz, xx, xz) = (p.zz(), p.xx(), p.xz());
+                    FrfOut {
+                        frequency_hz: p.frequency_hz,
+                        zz_abs: zz.norm(),
+                        zz_db: db(zz.norm()),
+                        zz_phase_deg: zz.arg().to_degrees(),
+                        xx_abs: xx.norm(),
+                        xx_db: db(xx.norm()),
+                        xx_phase_deg: xx.arg().to_degrees(),
+                        xz_abs: xz.norm(),
+                        xz_db: db(xz.norm()),
+                        xz_phase_deg: xz.arg().to_degrees(),
+                    }
+                })
+                .collect();
+            if json {
+                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+            } else {
+                println!(
+                    "{:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
+                    "f [Hz]", "|Hzz| dB", "arg Hzz", "|Hxx| dB", "arg Hxx", "|Hxz| dB"
+                );
+                for o in &out {
+                    println!(
+                        "{:10.3} {:10.3} {:10.2} {:10.3} {:10.2} {:10.3}",
+                        o.frequency_hz, o.zz_db, o.zz_phase_deg, o.xx_db, o.xx_phase_deg, o.xz_db
+                    );
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                    ExitCode::from(2)
+                } else {
+                    ExitCode::SUCCESS
+                };
+            }
+            // One line: clap's first line, without the usage block.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments").trim();
+            let first = first.strip_prefix("error: ").unwrap_or(first);
+            eprintln!("ringtire: error: {first}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("ringtire: error: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! The linearised dynamics about the stationary state (81): M u'' + C u' + K u = f.
+//!
+//! - M: lumped, rho A, rho A, rho I per node (per unit length);
+//! - C: gyroscopic, from (75)-(76): 2 rho Omega A (u_t' - w_t) radially,
+//!   2 rho Omega A (u_t + w_t') tangentially, 2 rho Omega I alpha_t' for the moment;
+//! - K = -(Jacobian of the stationary residual), including the centripetal terms.
+//!
+//! All three live on the ring's one sparsity pattern, so that K + a M + b C is assembled by
+//! adding value arrays and refactored with the shared symbolic analysis.
+#![allow(non_snake_case)]
+
+use crate::ring::stationary::StationaryState;
+use crate::ring::{Ring, Scheme};
+use crate::sparse::{CscMat, DOF};
+
+/// A 2x2 block [[radial from u, radial from w], [tangential from u, tangential from w]].
+type Block2 = [[f64; 2]; 2];
+
+/// M, C and K about a stationary state, with the ring they belong to.
+#[derive(Clone, Debug)]
+pub struct Matrices {
+    pub ring: Ring,
+    /// The stationary displacement the matrices are linearised about.
+    pub q_stationary: Vec<f64>,
+    pub M: CscMat<f64>,
+    pub C: CscMat<f64>,
+    pub K: CscMat<f64>,
+}
+
+impl Ring {
+    /// Lumped mass matrix: rho A, rho A, rho I on the diagonal (kg/m, kg/m, kg m).
+    pub fn mass_matrix(&self) -> CscMat<f64> {
+        let p = self.params();
+        let mut m = self.layout().zeros();
+        for i in 0..self.nodes() {
+            let pos = self.layout().block(i, i);
+            m.values[pos[0]] = p.rho * p.A();
+            m.values[pos[4]] = p.rho * p.A();
+            m.values[pos[8]] = p.rho * p.I();
+        }
+        m
+    }
+
+    /// Gyroscopic matrix of (75)-(76), skew-symmetric.
+    ///
+    /// Staggered scheme: the theta-derivative of the velocity is the central difference of the
+    /// Cartesian velocities, kappa (v_{i+1} - v_{i-1}) / (2 h), projected on node i's basis; it
+    /// vanishes exactly for a rigid translation. Collocated scheme: the paper's central
+    /// differences of the local components.
+    pub fn gyroscopic_matrix(&self) -> CscMat<f64> {
+        let p = self.params();
+        let n = self.nodes();
+        let h = p.dtheta();
+        let mut c = self.layout().zeros();
+        let gI = 2.0 * p.rho * p.I() * p.Omega / (2.0 * h);
+        for i in 0..n {
+            let (ip, im) = ((i + 1) % n, (i + n - 1) % n);
+            // Blocks [[radial from u, radial from w], [tangential from u, tangential from w]].
+            let (plus, minus, diag): (Block2, Block2, Block2) = match self.scheme() {
+                Scheme::Staggered => {
+                    let g = p.rho * p.A() * p.Omega / (2.0 * (0.5 * h).sin());
+                    let (ch, sh) = (h.cos(), h.sin());
+                    // Local components at i +- 1 seen in node i's basis: rotation by +-h.
+                    ([[g * ch, -g * sh], [g * sh, g * ch]], [[-g * ch, -g * sh], [g * sh, -g * ch]], [[0.0; 2]; 2])
+                }
+                Scheme::Collocated => {
+                    let g = 2.0 * p.rho * p.A() * p.Omega / (2.0 * h);
+                    let gd = 2.0 * p.rho * p.A() * p.Omega;
+                    ([[g, 0.0], [0.0, g]], [[-g, 0.0], [0.0, -g]], [[0.0, -gd], [gd, 0.0]])
+                }
+            };
+            for (j, blk) in [(ip, plus), (im, minus), (i, diag)] {
+                let pos = self.layout().block(i, j);
+                for a in 0..2 {
+                    for b in 0..2 {
+                        c.values[pos[DOF * a + b]] += blk[a][b];
+                    }
+                }
+            }
+            c.values[self.layout().block(i, ip)[8]] += gI;
+            c.values[self.layout().block(i, im)[8]] -= gI;
+        }
+        c
+    }
+
+    /// K = -dr/dq at the stationary state (for a linear state: at the undeformed ring).
+    pub fn stiffness_matrix(&self, state: &StationaryState) -> CscMat<f64> {
+        let q0;
+        let q = if state.linear {
+            q0 = vec![0.0; self.dim()];
+            &q0
+        } else {
+            &state.q
+        };
+        let (_, mut j) = self.residual_and_jacobian(q, 1.0);
+        j.values.iter_mut().for_each(|v| *v = -*v);
+        j
+    }
+
+    /// M, C and K about `state`.
+    pub fn linearise(&self, state: &StationaryState) -> Matrices {
+        Matrices {
+            ring: self.clone(),
+            q_stationary: state.q.clone(),
+            M: self.mass_matrix(),
+            C: self.gyroscopic_matrix(),
+            K: self.stiffness_matrix(state),
+        }
+    }
+}

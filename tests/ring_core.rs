@@ -1,0 +1,412 @@
+//! Acceptance tests of the ring core (issue 2): frequencies against the continuum, closed
+//! forms, convergence, rotation splitting, matrix structure, Newton, exact global equilibrium.
+//!
+//! Run in release mode (`cargo test --release`): the eigen and Newton solves at N = 1024 are
+//! heavy in a debug build.
+#![allow(non_snake_case)]
+
+use std::f64::consts::PI;
+
+use faer::prelude::Solve;
+use faer::{Mat, Side};
+use ringtire::{Base, Damping, Matrices, Mode, NewtonOptions, Ring, RingParams, Scheme};
+
+fn solve(params: RingParams, scheme: Scheme) -> (Ring, Matrices) {
+    let ring = Ring::new(params, scheme).unwrap();
+    let st = ring.stationary(&NewtonOptions::default()).unwrap();
+    let m = ring.linearise(&st);
+    (ring, m)
+}
+
+fn modes(params: RingParams, scheme: Scheme, count: usize) -> Vec<Mode> {
+    solve(params, scheme).1.modes(count, Base::Free).unwrap()
+}
+
+/// Continuum frequencies (Hz) of wave number n of the unloaded, unpressurised, non-rotating
+/// ring: the linearised equations (69) about the undeformed state with Fourier modes
+/// u = U cos n theta, w = W sin n theta, alpha = Phi sin n theta and exact derivatives,
+///   dN = (EA/R + EI/R^3) (u + w') - EI/R^2 alpha',  dV = cV (u' - w + R alpha),
+///   dM = -EI/R^2 (u + w') + EI/R alpha',
+///   rho A u'' = (dV' - dN)/R - kR u,  rho A w'' = (dN' + dV)/R - ktheta w,
+///   rho I alpha'' = dM'/R - dV.
+/// For n = 0 the (W, Phi) family (w, alpha constant) and the breathing U family separate.
+fn continuum_frequencies(p: &RingParams, n: usize) -> Vec<f64> {
+    let (R, E, G, A, I) = (p.R, p.E, p.G(), p.A(), p.I());
+    let (EA, EI) = (E * A, E * I);
+    let cV = G * A / R + G * I / R.powi(3);
+    let cN = EA / R + EI / R.powi(3);
+    let nf = n as f64;
+    let mass = [p.rho * A, p.rho * A, p.rho * I];
+    let k: [[f64; 3]; 3] = if n == 0 {
+        // U alone (breathing), and (W, Phi) with w = W, alpha = Phi.
+        [[p.kR + cN / R, 0.0, 0.0], [0.0, p.ktheta + cV / R, -cV], [0.0, -cV, cV * R]]
+    } else {
+        [
+            [p.kR + cN / R + nf * nf * cV / R, nf * cN / R + nf * cV / R, -nf * EI / R.powi(3) - nf * cV],
+            [nf * cN / R + nf * cV / R, p.ktheta + nf * nf * cN / R + cV / R, -nf * nf * EI / R.powi(3) - cV],
+            [-nf * EI / R.powi(3) - nf * cV, -nf * nf * EI / R.powi(3) - cV, nf * nf * EI / R.powi(2) + cV * R],
+        ]
+    };
+    // Symmetric: M^-1/2 K M^-1/2.
+    let s = Mat::<f64>::from_fn(3, 3, |i, j| k[i][j] / (mass[i] * mass[j]).sqrt());
+    s.self_adjoint_eigenvalues(Side::Lower).unwrap().iter().map(|w2| w2.sqrt() / (2.0 * PI)).collect()
+}
+
+/// Continuum frequencies below `f_max` with multiplicity (n >= 1 modes are double), as
+/// (frequency, n).
+fn continuum_spectrum(p: &RingParams, f_max: f64) -> Vec<(f64, usize)> {
+    let mut out = Vec::new();
+    for n in 0..60 {
+        for f in continuum_frequencies(p, n) {
+            if f < f_max {
+                out.push((f, n));
+                if n > 0 {
+                    out.push((f, n));
+                }
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+#[test]
+fn unloaded_modes_match_the_continuum_below_700_hz() {
+    let p = RingParams::table2();
+    let discrete = modes(p, Scheme::Staggered, 40);
+    let f_max = 700.0;
+    assert!(discrete.last().unwrap().frequency_hz > f_max, "ask for more modes");
+    let discrete: Vec<&Mode> = discrete.iter().filter(|m| m.frequency_hz < f_max).collect();
+    let continuum = continuum_spectrum(&p, f_max * 1.01);
+    let continuum_below: Vec<_> = continuum.iter().filter(|c| c.0 < f_max).collect();
+    assert_eq!(discrete.len(), continuum_below.len(), "mode count below {f_max} Hz");
+    let mut worst: f64 = 0.0;
+    for (d, c) in discrete.iter().zip(&continuum_below) {
+        let err = (d.frequency_hz - c.0).abs() / c.0;
+        worst = worst.max(err);
+        assert_eq!(d.wave_number, c.1, "wave number of the {} Hz mode", d.frequency_hz);
+        assert!(
+            err < 0.005,
+            "{:.3} Hz (n = {}) vs continuum {:.3} Hz: {:.3}%",
+            d.frequency_hz,
+            d.wave_number,
+            c.0,
+            100.0 * err
+        );
+    }
+    println!("{} modes below {f_max} Hz, worst relative error {:.4}%", discrete.len(), 100.0 * worst);
+}
+
+#[test]
+fn closed_forms_and_the_papers_eighth_mode() {
+    let p = RingParams::table2();
+    let m = modes(p, Scheme::Staggered, 24);
+    let rhoA = p.rho * p.A();
+    // n = 0 tangential mode: the ring turning on its tangential springs.
+    let f_t = (p.ktheta / rhoA).sqrt() / (2.0 * PI);
+    assert!((f_t - 90.5).abs() < 0.05, "closed form {f_t}");
+    assert_eq!(m[0].wave_number, 0);
+    assert!((m[0].frequency_hz - f_t).abs() / f_t < 1e-3, "{} vs {f_t}", m[0].frequency_hz);
+    // Breathing mode: radial springs plus hoop stiffness.
+    let f_b = ((p.kR + p.E * p.A() / (p.R * p.R)) / rhoA).sqrt() / (2.0 * PI);
+    assert!((f_b - 909.0).abs() < 1.0, "closed form {f_b}");
+    let breathing = m.iter().find(|x| x.wave_number == 0 && x.frequency_hz > 500.0).expect("breathing mode");
+    assert!((breathing.frequency_hz - f_b).abs() / f_b < 1e-3, "{} vs {f_b}", breathing.frequency_hz);
+    // The 8th mode is n = 4 between the paper's 346 Hz (Abaqus) and 350 Hz (its Matlab code).
+    assert_eq!(m[7].wave_number, 4);
+    assert!((346.0..=350.0).contains(&m[7].frequency_hz), "8th mode {}", m[7].frequency_hz);
+}
+
+/// Frequency of the lowest n = 6 mode.
+fn f_n6(nodes: usize, scheme: Scheme) -> f64 {
+    let m = modes(RingParams::table2().with_nodes(nodes), scheme, 30);
+    m.iter().find(|x| x.wave_number == 6).expect("an n = 6 mode").frequency_hz
+}
+
+#[test]
+fn staggered_scheme_converges_at_second_order_and_collocated_locks() {
+    let exact = continuum_frequencies(&RingParams::table2(), 6)[0];
+    let e64 = (f_n6(64, Scheme::Staggered) - exact).abs() / exact;
+    let e128 = (f_n6(128, Scheme::Staggered) - exact).abs() / exact;
+    let c64 = (f_n6(64, Scheme::Collocated) - exact).abs() / exact;
+    let c128 = (f_n6(128, Scheme::Collocated) - exact).abs() / exact;
+    println!(
+        "n = 6, continuum {exact:.3} Hz: staggered error {:.4}% (N=64), {:.4}% (N=128), ratio {:.2}",
+        100.0 * e64,
+        100.0 * e128,
+        e64 / e128
+    );
+    println!("collocated error {:.2}% (N=64), {:.2}% (N=128)", 100.0 * c64, 100.0 * c128);
+    assert!(e64 / e128 >= 3.5, "error ratio {}", e64 / e128);
+    // The paper's scheme locks: far less accurate at the same N.
+    assert!(c128 > 10.0 * e128, "collocated {c128} vs staggered {e128}");
+}
+
+#[test]
+fn rotation_splits_pairs_by_the_ring_estimate() {
+    let omega = 100.0;
+    let p = RingParams { p: 2.5e5, Omega: omega, F: 0.0, ..RingParams::table2() };
+    let m = modes(p, Scheme::Staggered, 30);
+    let by_n = |n: usize| -> Vec<f64> {
+        m.iter().filter(|x| x.wave_number == n && x.frequency_hz < 800.0).map(|x| x.frequency_hz).collect()
+    };
+    // n = 0: a single mode, no partner.
+    assert_eq!(by_n(0).len(), 1, "n = 0 modes below 800 Hz: {:?}", by_n(0));
+    // n = 1: the pair stays together (the inextensible estimate gives zero splitting).
+    let f1 = by_n(1);
+    assert_eq!(f1.len(), 2);
+    let split1 = (f1[1] - f1[0]).abs();
+    assert!(split1 / f1[0] < 1e-3, "n = 1 split {split1} Hz");
+    for n in 2..=6usize {
+        let f = by_n(n);
+        assert_eq!(f.len(), 2, "n = {n}: {f:?}");
+        let nf = n as f64;
+        let predicted = 2.0 * nf * omega * (nf * nf - 1.0) / (nf * nf + 1.0); // rad/s
+        let split = 2.0 * PI * (f[1] - f[0]);
+        println!("n = {n}: {:.3} / {:.3} Hz, split {split:.2} rad/s, estimate {predicted:.2} rad/s", f[0], f[1]);
+        assert!((split - predicted).abs() / predicted < 0.05, "n = {n}: split {split} vs {predicted}");
+        assert!(split1 < 0.01 * split);
+    }
+}
+
+fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
+    v.into_iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+#[test]
+fn matrix_structure() {
+    // Loaded rotating state: M diagonal positive, C skew-symmetric.
+    let (_, m) = solve(RingParams::paper_load_case(), Scheme::Staggered);
+    let (M, C) = (m.M.to_dense(), m.C.to_dense());
+    let n = M.nrows();
+    for i in 0..n {
+        for j in 0..n {
+            if i == j {
+                assert!(M[(i, j)] > 0.0);
+            } else {
+                assert_eq!(M[(i, j)], 0.0);
+            }
+        }
+    }
+    let c_scale = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| C[(i, j)]));
+    assert!(c_scale > 0.0);
+    let skew = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| C[(i, j)] + C[(j, i)]));
+    assert!(skew <= 1e-15 * c_scale, "C + C^T = {skew}");
+    // K symmetric for the unloaded staggered ring, with and without pressure and rotation.
+    for p in [RingParams::table2(), RingParams { F: 0.0, ..RingParams::paper_load_case() }] {
+        let (_, m) = solve(p, Scheme::Staggered);
+        let K = m.K.to_dense();
+        let k_scale = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| K[(i, j)]));
+        let asym = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| K[(i, j)] - K[(j, i)]));
+        assert!(asym <= 1e-13 * k_scale, "K - K^T = {asym} (scale {k_scale})");
+    }
+}
+
+#[test]
+fn jacobian_equals_central_differences_at_a_loaded_rotating_state() {
+    for scheme in [Scheme::Staggered, Scheme::Collocated] {
+        let ring = Ring::new(RingParams::paper_load_case().with_nodes(48), scheme).unwrap();
+        let st = ring.stationary(&NewtonOptions::default()).unwrap();
+        assert!(st.q[0] < -1e-4, "the state is deformed: u(0) = {}", st.q[0]);
+        let (_, jac) = ring.residual_and_jacobian(&st.q, 1.0);
+        let J = jac.to_dense();
+        let dim = ring.dim();
+        let mut worst: f64 = 0.0;
+        for j in 0..dim {
+            // u, w in metres, alpha in radians: steps of 1e-7 m and 1e-7 rad.
+            let d = if j % 3 == 2 { 1e-7 } else { 1e-7 * ring.params().R };
+            let (mut qp, mut qm) = (st.q.clone(), st.q.clone());
+            qp[j] += d;
+            qm[j] -= d;
+            let (rp, rm) = (ring.residual(&qp, 1.0), ring.residual(&qm, 1.0));
+            let col_scale = max_abs((0..dim).map(|i| J[(i, j)]));
+            for i in 0..dim {
+                let fd = (rp[i] - rm[i]) / (2.0 * d);
+                worst = worst.max((fd - J[(i, j)]).abs() / col_scale);
+            }
+        }
+        println!("{scheme:?}: max |J_fd - J| / column scale = {worst:.2e}");
+        assert!(worst < 1e-6, "{scheme:?}: {worst}");
+    }
+}
+
+#[test]
+fn newton_converges_quadratically_on_the_paper_load_case() {
+    for nodes in [128, 1024] {
+        let ring = Ring::new(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered).unwrap();
+        let st = ring.stationary(&NewtonOptions::default()).unwrap();
+        assert!(st.residual_relative < 1e-11, "N = {nodes}: residual {}", st.residual_relative);
+        // Increments of the final continuation step.
+        let last = st.log.last().unwrap().lambda;
+        assert_eq!(last, 1.0);
+        let inc: Vec<f64> =
+            st.log.iter().filter(|r| r.lambda == last && r.iteration > 0).map(|r| r.increment).collect();
+        println!("N = {nodes}: {} iterations, increments {inc:?}", st.iterations);
+        // Quadratic convergence: d_{k+1} <= C d_k^2 with a moderate C, on the last iterations
+        // above round-off.
+        let pairs: Vec<(f64, f64)> =
+            inc.windows(2).map(|w| (w[0], w[1])).filter(|&(a, b)| a < 1e-2 && b > 1e-15).collect();
+        assert!(pairs.len() >= 2, "N = {nodes}: too few iterations in the asymptotic range: {inc:?}");
+        for (a, b) in pairs {
+            assert!(b <= 50.0 * a * a, "N = {nodes}: increment {b:e} after {a:e} is not quadratic");
+        }
+    }
+}
+
+#[test]
+fn an_impossible_load_ends_in_a_clear_error() {
+    let ring = Ring::new(RingParams { F: 1e7, ..RingParams::paper_load_case() }, Scheme::Staggered).unwrap();
+    let err = ring.stationary(&NewtonOptions::default()).unwrap_err();
+    let ringtire::Error::Newton(e) = &err else { panic!("not a Newton error: {err}") };
+    assert!(e.load_fraction_reached < 1.0);
+    assert!(e.load_fraction_attempted > e.load_fraction_reached);
+    assert!(e.last_residual.is_finite());
+    let msg = err.to_string();
+    assert!(msg.contains("load fraction") && msg.contains("residual"), "{msg}");
+}
+
+#[test]
+fn global_equilibrium_is_exact_for_the_staggered_scheme() {
+    for nodes in [16, 128, 1024] {
+        let (ring, m) = solve(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered);
+        let [fx, fz] = ring.hub_force(&m.q_stationary);
+        let load = ring.params().F;
+        assert!((fz - load).abs() <= 1e-10 * load, "N = {nodes}: hub {fz} vs load {load}");
+        assert!(fx.abs() <= 1e-10 * load, "N = {nodes}: horizontal hub force {fx}");
+        let h = m.frf(&[0.0], &Damping::default()).unwrap()[0];
+        assert!((h.zz().re - 1.0).abs() <= 1e-10 && h.zz().im.abs() <= 1e-10, "N = {nodes}: H_zz(0) = {}", h.zz());
+        assert!((h.xx().re - 1.0).abs() <= 1e-10, "N = {nodes}: H_xx(0) = {}", h.xx());
+        assert!(h.xz().norm() <= 1e-10 && h.zx().norm() <= 1e-10);
+        // With damping, the static transfer is still exactly one.
+        let d = Damping { loss_factor: 0.05, alpha_m: 10.0, beta_k: 1e-5 };
+        let hd = m.frf(&[0.0], &d).unwrap()[0];
+        assert!((hd.zz() - faer::c64::new(1.0, 0.0)).norm() <= 1e-10, "damped H_zz(0) = {}", hd.zz());
+    }
+    for nodes in [64, 128] {
+        let (ring, m) = solve(RingParams::paper_load_case().with_nodes(nodes), Scheme::Collocated);
+        let fz = ring.hub_force(&m.q_stationary)[1];
+        let h = m.frf(&[0.0], &Damping::default()).unwrap()[0].zz();
+        println!(
+            "collocated N = {nodes}: hub / load - 1 = {:.3e}, H_zz(0) - 1 = {:.3e}",
+            fz / ring.params().F - 1.0,
+            h.re - 1.0
+        );
+    }
+}
+
+#[test]
+fn sparse_modes_match_a_dense_state_space_solve() {
+    for base in [Base::Free, Base::Fixed] {
+        let (_, m) = solve(RingParams::paper_load_case().with_nodes(32), Scheme::Staggered);
+        let sparse = m.modes(20, base).unwrap();
+        let keep = m.free_dofs(base);
+        let (M, C, K) =
+            (m.M.restrict(&keep).to_dense(), m.C.restrict(&keep).to_dense(), m.K.restrict(&keep).to_dense());
+        let n = keep.len();
+        // The inverse of the first-order form, in mass-scaled coordinates (x -> M^1/2 x) and
+        // with the velocity scaled by w0: A^-1 = [[-Kt^-1 Ct w0, -Kt^-1 w0^2], [I, 0]] with
+        // Kt = M^-1/2 K M^-1/2, Ct = M^-1/2 C M^-1/2. Its eigenvalues are w0 / lambda; dense QR
+        // resolves the largest (the lowest frequencies) to working precision.
+        let w0 = 2.0 * PI * 100.0;
+        let sq: Vec<f64> = (0..n).map(|i| M[(i, i)].sqrt()).collect();
+        let Kt = Mat::<f64>::from_fn(n, n, |i, j| K[(i, j)] / (sq[i] * sq[j]));
+        let Ct = Mat::<f64>::from_fn(n, n, |i, j| C[(i, j)] / (sq[i] * sq[j]) * w0);
+        let lu = Kt.partial_piv_lu();
+        let Kinv_C = lu.solve(&Ct);
+        let Kinv = lu.solve(Mat::<f64>::identity(n, n) * (w0 * w0));
+        let A_inv = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+            (true, true) => -Kinv_C[(i, j)],
+            (true, false) => -Kinv[(i, j - n)],
+            (false, true) => {
+                if i - n == j {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            (false, false) => 0.0,
+        });
+        let mut dense: Vec<f64> = A_inv
+            .eigenvalues()
+            .unwrap()
+            .iter()
+            .map(|mu| faer::c64::new(w0, 0.0) / *mu)
+            .filter(|l| l.im > 0.0)
+            .map(|l| l.im / (2.0 * PI))
+            .collect();
+        dense.sort_by(f64::total_cmp);
+        for (s, d) in sparse.iter().zip(&dense) {
+            assert!((s.frequency_hz - d).abs() <= 1e-9 * d, "{base:?}: sparse {} vs dense {d}", s.frequency_hz);
+        }
+    }
+}
+
+#[test]
+fn frequency_response_peaks_at_the_modes_and_is_symmetric_without_rotation() {
+    let p = RingParams { Omega: 0.0, ..RingParams::paper_load_case() };
+    let (_, m) = solve(p, Scheme::Staggered);
+    let modes = m.modes(12, Base::Free).unwrap();
+    let mut peaks = 0;
+    for md in &modes {
+        // Modes with radial motion at the base show up in the vertical transfer.
+        if md.shape[0].norm() < 0.05 {
+            continue;
+        }
+        let f = md.frequency_hz;
+        let h = m.frf(&[f * (1.0 - 1e-6)], &Damping::default()).unwrap()[0].zz().norm();
+        assert!(h > 100.0, "|H_zz| = {h} next to the {f} Hz mode");
+        peaks += 1;
+    }
+    assert!(peaks >= 3, "only {peaks} modes move the base radially");
+    // Without rotation the loaded ring is symmetric: a vertical base force gives no horizontal
+    // hub force.
+    let freqs: Vec<f64> = (0..=40).map(|k| 10.0 * k as f64 + 0.5).collect();
+    for pt in m.frf(&freqs, &Damping { loss_factor: 0.02, ..Default::default() }).unwrap() {
+        assert!(pt.xz().norm() <= 1e-9 * pt.zz().norm().max(1.0), "{} Hz: H_xz = {}", pt.frequency_hz, pt.xz());
+    }
+    // With rotation it does not vanish, and at low speed it grows linearly with Omega (the
+    // gyroscopic coupling).
+    let cross = |omega: f64| {
+        let (_, mr) = solve(RingParams { Omega: omega, ..RingParams::paper_load_case() }, Scheme::Staggered);
+        let pt = mr.frf(&[150.0], &Damping { loss_factor: 0.02, ..Default::default() }).unwrap()[0];
+        pt.xz().norm() / pt.zz().norm()
+    };
+    let (c50, c100) = (cross(50.0), cross(100.0));
+    println!("|H_xz / H_zz| at 150 Hz: {c50:.3e} (50 rad/s), {c100:.3e} (100 rad/s)");
+    assert!(c50 > 1e-6, "{c50}");
+    assert!((c100 / c50 - 2.0).abs() < 0.2, "ratio {}", c100 / c50);
+}
+
+#[test]
+fn linear_and_nonlinear_states_agree_for_a_small_load() {
+    // Without pressure and rotation the nonlinear state tends to the linear one as the load
+    // vanishes; with them the nonlinear state is pre-stressed (the paper's Fig. 7 comparison)
+    // and the two differ at any load.
+    let small = RingParams { F: 10.0, p: 0.0, Omega: 0.0, ..RingParams::table2() };
+    for (p, max_diff) in [(small, Some(0.01)), (RingParams::paper_load_case(), None)] {
+        let ring = Ring::new(p, Scheme::Staggered).unwrap();
+        let lin = ring.stationary(&NewtonOptions { linear: true, ..Default::default() }).unwrap();
+        let nl = ring.stationary(&NewtonOptions::default()).unwrap();
+        // The linear state solves r(0) + J(0) q = 0.
+        let (r0, j0) = ring.residual_and_jacobian(&vec![0.0; ring.dim()], 1.0);
+        let mut res = r0.clone();
+        j0.mul_add_vec(1.0, &lin.q, &mut res);
+        assert!(max_abs(res.iter().copied()) <= 1e-9 * ring.force_scale());
+        // Both carry the load exactly.
+        assert!((ring.hub_force(&lin.q)[1] - p.F).abs() <= 1e-9 * p.F);
+        // The base deflection relative to the top node (removes the uniform inflation).
+        let dn = |q: &[f64]| q[0] - q[3 * (ring.nodes() / 2)];
+        let diff = (dn(&lin.q) - dn(&nl.q)).abs() / dn(&nl.q).abs();
+        println!(
+            "p = {} Pa, load {} N: base deflection linear {:.4e} m, nonlinear {:.4e} m, difference {:.2}%",
+            p.p,
+            p.F,
+            dn(&lin.q),
+            dn(&nl.q),
+            100.0 * diff
+        );
+        if let Some(m) = max_diff {
+            assert!(diff < m, "load {}: {diff}", p.F);
+        }
+    }
+}
