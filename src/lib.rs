@@ -11,6 +11,7 @@
 
 pub mod ad;
 pub mod arnoldi;
+pub mod dynamics;
 pub mod error;
 pub mod ring;
 pub mod sparse;

@@ -205,4 +205,17 @@ impl Ring {
         f[1] = (fx * et[0] + fz * et[1]) * inv_Rh;
         f
     }
+
+    /// The force per unit length on the ring when the wheel centre (the far end of every
+    /// sidewall spring) moves by (dx, dz) m: kR (d . u_R) radially and ktheta (d . u_theta)
+    /// tangentially at each node.
+    pub fn hub_displacement_force(&self, dx: f64, dz: f64) -> Vec<f64> {
+        let mut f = vec![0.0; self.dim()];
+        for i in 0..self.nodes() {
+            let (er, et) = (frame::e_r(self.theta(i)), frame::e_theta(self.theta(i)));
+            f[DOF * i] = self.params.kR * (dx * er[0] + dz * er[1]);
+            f[DOF * i + 1] = self.params.ktheta * (dx * et[0] + dz * et[1]);
+        }
+        f
+    }
 }

@@ -1,0 +1,118 @@
+//! One Newmark step of the linearised ring (issue 3): the integrator (block-cyclic sparse LU),
+//! the same step with faer's general sparse LU, and with a dense LU of the effective matrix.
+//! Run: `cargo bench --bench step`.
+use std::sync::Arc;
+use std::time::Instant;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use faer::linalg::solvers::SolveCore;
+use faer::{Conj, MatMut};
+use ringtire::dynamics::{Inputs, Integrator, LinearRing, Method, Rayleigh};
+use ringtire::sparse::{CscMat, SparseLu};
+use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
+
+const DT: f64 = 1e-4;
+
+fn system(nodes: usize) -> Arc<LinearRing> {
+    let ring = Ring::new(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered).unwrap();
+    let st = ring.stationary(&NewtonOptions::default()).unwrap();
+    Arc::new(LinearRing::new(ring.linearise(&st), Rayleigh { alpha_m: 10.0, beta_k: 2e-5 }).unwrap())
+}
+
+/// A reference Newmark (beta = 1/4, gamma = 1/2) step with a pluggable solver, same arithmetic
+/// as the integrator's right-hand side: M (c0 u + c2 v + c3 a) + Cd (c1 u + c4 v + c5 a) + f.
+struct Reference {
+    m: Vec<f64>,
+    cd: CscMat<f64>,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    rhs: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Reference {
+    fn new(sys: &LinearRing) -> Self {
+        let n = sys.dim();
+        let mt = &sys.matrices;
+        let cd = CscMat::linear_combination(&[(1.0, &mt.C), (10.0, &mt.M), (2e-5, &mt.K)]);
+        let m = (0..n).map(|i| mt.M.get(i, i)).collect();
+        let u = (0..n).map(|i| 1e-6 * (i as f64).sin()).collect();
+        Self { m, cd, u, v: vec![0.0; n], a: vec![0.0; n], rhs: vec![0.0; n], tmp: vec![0.0; n] }
+    }
+    fn step(&mut self, solve: &mut dyn FnMut(&mut [f64])) {
+        let (c0, c1, c2, c3) = (4.0 / (DT * DT), 2.0 / DT, 4.0 / DT, 1.0);
+        for i in 0..self.u.len() {
+            self.rhs[i] = self.m[i] * (c0 * self.u[i] + c2 * self.v[i] + c3 * self.a[i]);
+            self.tmp[i] = c1 * self.u[i] + self.v[i];
+        }
+        self.cd.mul_add_vec(1.0, &self.tmp, &mut self.rhs);
+        // A constant base force keeps the state away from denormal numbers.
+        self.rhs[0] += 1e4;
+        solve(&mut self.rhs);
+        for i in 0..self.u.len() {
+            let a_new = c0 * (self.rhs[i] - self.u[i]) - c2 * self.v[i] - c3 * self.a[i];
+            self.v[i] += 0.5 * DT * (self.a[i] + a_new);
+            self.a[i] = a_new;
+            self.u[i] = self.rhs[i];
+        }
+    }
+}
+
+fn median_ns(mut f: impl FnMut(), reps: usize) -> f64 {
+    let mut samples: Vec<f64> = (0..15)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..reps {
+                f();
+            }
+            t.elapsed().as_nanos() as f64 / reps as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    samples[samples.len() / 2]
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("newmark step");
+    for nodes in [128usize, 1024] {
+        let sys = system(nodes);
+        let mut it = Integrator::new(sys.clone(), Method::default(), DT, Inputs::default(), 0.0).unwrap();
+        let inputs = Inputs { base_fz: 10.0, ..Default::default() };
+        group.bench_with_input(BenchmarkId::new("integrator (block LU)", nodes), &nodes, |b, _| {
+            b.iter(|| it.advance(DT, &inputs).unwrap())
+        });
+        let keff = it.effective_matrix(DT);
+        let mut sparse = SparseLu::new(&keff).unwrap();
+        let mut r1 = Reference::new(&sys);
+        group.bench_with_input(BenchmarkId::new("faer sparse LU", nodes), &nodes, |b, _| {
+            b.iter(|| r1.step(&mut |x| sparse.solve_in_place(x).unwrap()))
+        });
+        let dense = keff.to_dense().partial_piv_lu();
+        let mut r2 = Reference::new(&sys);
+        let mut dense_solve = |x: &mut [f64]| {
+            let n = x.len();
+            dense.solve_in_place_with_conj(Conj::No, MatMut::from_column_major_slice_mut(x, n, 1));
+        };
+        group
+            .bench_with_input(BenchmarkId::new("dense LU", nodes), &nodes, |b, _| b.iter(|| r2.step(&mut dense_solve)));
+        // The ratio asked for by the issue, from medians of plain timing loops.
+        let reps = if nodes > 500 { 200 } else { 2000 };
+        let t_block = median_ns(|| it.advance(DT, &inputs).unwrap(), reps);
+        let t_dense = median_ns(|| r2.step(&mut dense_solve), reps / 10 + 1);
+        println!(
+            "N = {nodes}: block-LU step {:.2} us, dense-LU step {:.2} us, ratio dense / block = {:.1}",
+            t_block / 1e3,
+            t_dense / 1e3,
+            t_dense / t_block
+        );
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30);
+    targets = bench
+}
+criterion_main!(benches);

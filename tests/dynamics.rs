@@ -1,0 +1,296 @@
+//! Acceptance tests of the time integrator (issue 3). Run with `cargo test --release`.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use faer::c64;
+use ringtire::dynamics::{Inputs, Integrator, LinearRing, Method, Rayleigh};
+use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
+
+fn system(params: RingParams, rayleigh: Rayleigh) -> Arc<LinearRing> {
+    let ring = Ring::new(params, Scheme::Staggered).unwrap();
+    let st = ring.stationary(&NewtonOptions::default()).unwrap();
+    Arc::new(LinearRing::new(ring.linearise(&st), rayleigh).unwrap())
+}
+
+fn unloaded() -> RingParams {
+    RingParams { F: 0.0, ..RingParams::paper_load_case() }
+}
+
+const LIGHT: Rayleigh = Rayleigh { alpha_m: 10.0, beta_k: 2e-5 };
+
+fn zero() -> Inputs {
+    Inputs::default()
+}
+
+#[test]
+fn energy_is_conserved_through_step_size_changes() {
+    let sys = system(unloaded(), Rayleigh::default());
+    let modes = sys.matrices.modes(6, Base::Free).unwrap();
+    let mode = modes.iter().find(|m| m.wave_number == 2).unwrap();
+    // Release from the real part of the mode shape, scaled to 1 mm.
+    let u0: Vec<f64> = mode.shape.iter().map(|z| 1e-3 * z.re).collect();
+    let mut it = Integrator::new(sys.clone(), Method::default(), 1.0, zero(), 0.0).unwrap();
+    it.set_motion(&u0, &vec![0.0; u0.len()]).unwrap();
+    let e0 = it.outputs().energy;
+    assert!(e0 > 0.0);
+    let mut worst: f64 = 0.0;
+    for (count, dt) in [(3000, 1e-4), (4000, 5e-5), (3000, 2e-4)] {
+        for _ in 0..count {
+            it.advance(dt, &zero()).unwrap();
+            worst = worst.max((it.outputs().energy - e0).abs() / e0);
+        }
+    }
+    assert_eq!(it.cached_factorisations(), 3);
+    println!("energy drift over 10^4 steps with two step-size changes: {worst:.2e}");
+    assert!(worst < 1e-10, "relative energy drift {worst:e}");
+}
+
+/// Times of upward zero crossings of a sampled signal (linear interpolation).
+fn crossings(t: &[f64], y: &[f64]) -> Vec<f64> {
+    (1..y.len())
+        .filter(|&k| y[k - 1] < 0.0 && y[k] >= 0.0)
+        .map(|k| t[k - 1] + (t[k] - t[k - 1]) * (-y[k - 1]) / (y[k] - y[k - 1]))
+        .collect()
+}
+
+#[test]
+fn free_vibration_has_the_trapezoidal_period_elongation() {
+    let sys = system(RingParams::paper_load_case(), Rayleigh::default());
+    let modes = sys.matrices.modes(10, Base::Free).unwrap();
+    for mode in [&modes[0], &modes[6]] {
+        let omega = 2.0 * PI * mode.frequency_hz;
+        let dt = 0.11 / omega;
+        let lambda = c64::new(mode.growth_rate, omega);
+        // Real motion of the complex mode: u = Re(phi e^{lambda t}), v = Re(lambda phi e^{lambda t}).
+        let u0: Vec<f64> = mode.shape.iter().map(|z| 1e-3 * z.re).collect();
+        let v0: Vec<f64> = mode.shape.iter().map(|z| 1e-3 * (lambda * z).re).collect();
+        let dof = (0..u0.len()).max_by(|&a, &b| mode.shape[a].norm().total_cmp(&mode.shape[b].norm())).unwrap();
+        let mut it = Integrator::new(sys.clone(), Method::default(), dt, zero(), 0.0).unwrap();
+        it.set_motion(&u0, &v0).unwrap();
+        let periods = 60.0;
+        let steps = (periods * 2.0 * PI / omega / dt) as usize;
+        let (mut t, mut y) = (vec![0.0], vec![u0[dof]]);
+        for k in 1..=steps {
+            it.advance(dt, &zero()).unwrap();
+            t.push(k as f64 * dt);
+            y.push(it.state().u[dof]);
+        }
+        let c = crossings(&t, &y);
+        let f_measured = (c.len() - 1) as f64 / (c[c.len() - 1] - c[0]);
+        let elongation = (omega * dt).powi(2) / 12.0;
+        // Exact discrete frequency of the trapezoidal rule: (2 / dt) atan(omega dt / 2).
+        let f_trapezoidal = 2.0 / dt * (0.5 * omega * dt).atan() / (2.0 * PI);
+        let shift = 1.0 - f_measured / mode.frequency_hz;
+        println!(
+            "{:.3} Hz mode (n = {}): measured {f_measured:.4} Hz, relative shift {shift:.3e}, (omega dt)^2/12 = {elongation:.3e}",
+            mode.frequency_hz, mode.wave_number
+        );
+        assert!((shift - elongation).abs() < 0.05 * elongation, "shift {shift} vs {elongation}");
+        assert!((f_measured - f_trapezoidal).abs() < 0.05 * elongation * mode.frequency_hz);
+    }
+}
+
+/// Complex amplitude H of y(t) ~ A Im(H e^{i w t}) by least squares on samples.
+fn harmonic_fit(t: &[f64], y: &[f64], w: f64, amplitude: f64) -> c64 {
+    let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (&ti, &yi) in t.iter().zip(y) {
+        let (s, c) = (w * ti).sin_cos();
+        ss += s * s;
+        sc += s * c;
+        cc += c * c;
+        ys += yi * s;
+        yc += yi * c;
+    }
+    let det = ss * cc - sc * sc;
+    let a = (ys * cc - yc * sc) / det;
+    let b = (yc * ss - ys * sc) / det;
+    c64::new(a, b) / amplitude
+}
+
+/// Steady-state vertical hub force per unit vertical base force from a simulation.
+fn simulated_transfer(sys: &Arc<LinearRing>, method: Method, f_hz: f64, dt: f64, duration: f64) -> c64 {
+    let w = 2.0 * PI * f_hz;
+    let amplitude = 100.0;
+    let mut it = Integrator::new(sys.clone(), method, dt, zero(), 0.0).unwrap();
+    let steps = (duration / dt).round() as usize;
+    let fit_from = steps - ((10.0 / f_hz) / dt).round() as usize; // the last 10 periods
+    let load = sys.matrices.ring.params().F;
+    let (mut t, mut y) = (Vec::new(), Vec::new());
+    let mut max_u: f64 = 0.0;
+    for k in 1..=steps {
+        let tk = k as f64 * dt;
+        it.advance(dt, &Inputs { base_fz: amplitude * (w * tk).sin(), ..zero() }).unwrap();
+        max_u = max_u.max(it.state().u.iter().fold(0.0, |m, x| m.max(x.abs())));
+        if k >= fit_from {
+            t.push(tk);
+            y.push(it.outputs().hub_fz - load);
+        }
+    }
+    assert!(max_u.is_finite() && max_u < 1e-2, "bounded motion: max |u| = {max_u}");
+    harmonic_fit(&t, &y, w, amplitude)
+}
+
+fn frf_zz(sys: &LinearRing, f_hz: f64) -> c64 {
+    let d = Damping { alpha_m: sys.rayleigh.alpha_m, beta_k: sys.rayleigh.beta_k, loss_factor: 0.0 };
+    sys.matrices.frf(&[f_hz], &d).unwrap()[0].zz()
+}
+
+#[test]
+fn forced_response_at_150_hz_matches_the_frequency_response() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let h_sim = simulated_transfer(&sys, Method::default(), 150.0, 2e-5, 1.5);
+    let h_frf = frf_zz(&sys, 150.0);
+    let (amp_err, phase_err) = ((h_sim.norm() - h_frf.norm()) / h_frf.norm(), (h_sim / h_frf).arg());
+    println!(
+        "150 Hz: simulated {h_sim:.5}, FRF {h_frf:.5}: amplitude error {amp_err:.2e}, phase error {phase_err:.2e} rad"
+    );
+    assert!(amp_err.abs() < 0.01 && phase_err.abs() < 0.01);
+}
+
+#[test]
+fn large_steps_stay_bounded_and_accurate_at_50_hz() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let h_sim = simulated_transfer(&sys, Method::default(), 50.0, 1e-3, 3.0);
+    let h_frf = frf_zz(&sys, 50.0);
+    let amp_err = (h_sim.norm() - h_frf.norm()) / h_frf.norm();
+    println!(
+        "50 Hz with dt = 1 ms: simulated |H| {:.5}, FRF {:.5}: amplitude error {amp_err:.2e}",
+        h_sim.norm(),
+        h_frf.norm()
+    );
+    assert!(amp_err.abs() < 0.05);
+}
+
+#[test]
+fn generalized_alpha_damps_grid_modes_and_keeps_the_audio_band() {
+    // (a) Grid-scale content: alternating radial displacement on the unloaded ring.
+    let sys = system(unloaded(), Rayleigh::default());
+    let n = sys.dim();
+    let u0: Vec<f64> =
+        (0..n).map(|i| if i % 3 == 0 { 1e-6 * if (i / 3) % 2 == 0 { 1.0 } else { -1.0 } } else { 0.0 }).collect();
+    let energy_after = |method: Method| {
+        let mut it = Integrator::new(sys.clone(), method, 1e-4, zero(), 0.0).unwrap();
+        it.set_motion(&u0, &vec![0.0; n]).unwrap();
+        let e0 = it.outputs().energy;
+        for _ in 0..50 {
+            it.advance(1e-4, &zero()).unwrap();
+        }
+        it.outputs().energy / e0
+    };
+    let (e_newmark, e_alpha) =
+        (energy_after(Method::default()), energy_after(Method::GeneralizedAlpha { rho_inf: 0.8 }));
+    println!("grid-scale energy after 50 steps: Newmark {e_newmark:.3e}, generalised-alpha {e_alpha:.3e}");
+    assert!((e_newmark - 1.0).abs() < 1e-9);
+    assert!(e_alpha < 1e-3);
+    // (b) 0-400 Hz response of the loaded ring to a smooth multi-tone base force.
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let run = |method: Method| {
+        let dt = 1e-4;
+        let mut it = Integrator::new(sys.clone(), method, dt, zero(), 0.0).unwrap();
+        let load = sys.matrices.ring.params().F;
+        (1..=2000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let ramp = if t < 0.02 { (0.5 - 0.5 * (PI * t / 0.02).cos()).powi(2) } else { 1.0 };
+                let f: f64 = [60.0, 180.0, 330.0, 395.0].iter().map(|fk| (2.0 * PI * fk * t).sin()).sum();
+                it.advance(dt, &Inputs { base_fz: 50.0 * ramp * f, ..zero() }).unwrap();
+                it.outputs().hub_fz - load
+            })
+            .collect::<Vec<f64>>()
+    };
+    let (a, b) = (run(Method::default()), run(Method::GeneralizedAlpha { rho_inf: 0.8 }));
+    let peak = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let diff = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    println!(
+        "0-400 Hz hub force: peak {peak:.2} N, max Newmark - generalised-alpha difference {diff:.3} N ({:.3}%)",
+        100.0 * diff / peak
+    );
+    assert!(diff < 0.01 * peak);
+}
+
+#[test]
+fn a_static_hub_displacement_moves_the_free_ring_rigidly() {
+    // Moving the wheel centre slowly by 1 mm up carries the (base-free) ring along: the
+    // springs are not deflected, the hub force returns to the load and the base moves up 1 mm.
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+    let dz = 1e-3;
+    for k in 1..=500 {
+        let s = (k as f64 / 500.0).min(1.0);
+        it.advance(1e-3, &Inputs { hub_z: dz * s * s * (3.0 - 2.0 * s), ..zero() }).unwrap();
+    }
+    for _ in 0..1500 {
+        it.advance(1e-3, &Inputs { hub_z: dz, ..zero() }).unwrap();
+    }
+    let out = it.outputs();
+    let q = &sys.matrices.q_stationary;
+    let load = sys.matrices.ring.params().F;
+    println!("hub force {:.6e} N (load {load}), base u {:.6e} m (stationary {:.6e} m)", out.hub_fz, out.base_u, q[0]);
+    assert!((out.hub_fz - load).abs() < 1e-6 * load, "hub force {}", out.hub_fz);
+    assert!(out.hub_fx.abs() < 1e-6 * load);
+    assert!((out.base_u - (q[0] - dz)).abs() < 1e-9, "base u {}", out.base_u);
+}
+
+#[test]
+fn sub_steps_and_the_factorisation_cache() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let target = Inputs { base_fz: 100.0, hub_x: 1e-4, ..zero() };
+    // One request of 1 ms with maxStep 0.1 ms ...
+    let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+    a.advance(1e-3, &target).unwrap();
+    assert_eq!(a.factorisations(), 1);
+    assert_eq!(a.uses_block_lu(1e-4), Some(true));
+    // ... equals ten requests of 0.1 ms along the same linear input ramp.
+    let mut b = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+    for j in 1..=10 {
+        b.advance(1e-4, &Inputs::lerp(&zero(), &target, j as f64 / 10.0)).unwrap();
+    }
+    let scale = a.state().u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let diff = a.state().u.iter().zip(&b.state().u).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(diff <= 1e-9 * scale, "sub-stepped {diff} vs scale {scale}");
+    assert!((a.time() - 1e-3).abs() < 1e-18 && (b.time() - 1e-3).abs() < 1e-15);
+    // A master alternating two step sizes: two factorisations, then none.
+    let mut c = Integrator::new(sys, Method::default(), 1.0, zero(), 0.0).unwrap();
+    for k in 0..100 {
+        let h = if k % 2 == 0 { 1e-4 } else { 2.5e-4 };
+        // Step sizes drifting by a few ULPs (as from a master's clock) reuse the factorisation.
+        c.advance(h * (1.0 + (k % 3) as f64 * 2e-16), &target).unwrap();
+    }
+    assert_eq!(c.factorisations(), 2);
+}
+
+#[test]
+fn bad_settings_are_errors_not_nan_states() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    for method in [
+        Method::Newmark { beta: 0.2, gamma: 0.5 },
+        Method::Newmark { beta: 0.25, gamma: 0.4 },
+        Method::Newmark { beta: f64::NAN, gamma: 0.5 },
+        Method::GeneralizedAlpha { rho_inf: 1.5 },
+        Method::GeneralizedAlpha { rho_inf: -0.1 },
+    ] {
+        let e = Integrator::new(sys.clone(), method, 1e-4, zero(), 0.0).err().expect("rejected");
+        assert!(e.to_string().contains("beta") || e.to_string().contains("rho_inf"), "{e}");
+    }
+    assert!(Integrator::new(sys.clone(), Method::default(), 0.0, zero(), 0.0).is_err());
+    assert!(
+        Integrator::new(sys.clone(), Method::default(), 1e-4, Inputs { base_fx: f64::NAN, ..zero() }, 0.0).is_err()
+    );
+    assert!(LinearRing::new(sys.matrices.clone(), Rayleigh { alpha_m: -1.0, beta_k: 0.0 }).is_err());
+    let mut it = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
+    it.advance(1e-4, &Inputs { base_fz: 10.0, ..zero() }).unwrap();
+    let before = it.state().clone();
+    for (h, inputs) in [
+        (0.0, zero()),
+        (-1e-4, zero()),
+        (f64::NAN, zero()),
+        (1e-4, Inputs { base_fz: f64::NAN, ..zero() }),
+        (1e-4, Inputs { hub_z: f64::INFINITY, ..zero() }),
+    ] {
+        let e = it.advance(h, &inputs).unwrap_err();
+        assert!(!e.to_string().is_empty());
+        assert_eq!(it.state(), &before, "state unchanged after {e}");
+    }
+    assert!(it.state().u.iter().all(|x| x.is_finite()));
+}
