@@ -111,6 +111,9 @@ pub struct IntegratorState {
 }
 
 /// Advances the linearised ring in time.
+///
+/// Cloning copies the state and the block-LU factorisations (cheap: 360 bytes per node and step
+/// size); a general sparse LU fallback is not copied and is recomputed on demand.
 pub struct Integrator {
     sys: Arc<LinearRing>,
     method: Method,
@@ -124,6 +127,35 @@ pub struct Integrator {
     f_now: Vec<f64>,
     rhs: Vec<f64>,
     tmp: Vec<f64>,
+}
+
+impl Clone for Integrator {
+    fn clone(&self) -> Self {
+        let cache = self
+            .cache
+            .iter()
+            .filter_map(|e| match &e.factor {
+                Factor::Block(lu) => {
+                    Some(CacheEntry { dt: e.dt, factor: Factor::Block(lu.clone()), last_used: e.last_used })
+                }
+                Factor::General(_) => None,
+            })
+            .collect();
+        Self {
+            sys: self.sys.clone(),
+            method: self.method,
+            w: self.w,
+            max_step: self.max_step,
+            cache,
+            clock: self.clock,
+            factorisations: self.factorisations,
+            state: self.state.clone(),
+            backup: self.backup.clone(),
+            f_now: self.f_now.clone(),
+            rhs: self.rhs.clone(),
+            tmp: self.tmp.clone(),
+        }
+    }
 }
 
 /// Number of step sizes whose factorisations are kept.

@@ -9,9 +9,10 @@
 //! adding value arrays and refactored with the shared symbolic analysis.
 #![allow(non_snake_case)]
 
+use crate::error::Result;
 use crate::ring::stationary::StationaryState;
 use crate::ring::{Ring, Scheme};
-use crate::sparse::{CscMat, DOF};
+use crate::sparse::{CscMat, DOF, SparseLu};
 
 /// A 2x2 block [[radial from u, radial from w], [tangential from u, tangential from w]].
 type Block2 = [[f64; 2]; 2];
@@ -106,5 +107,25 @@ impl Ring {
             C: self.gyroscopic_matrix(),
             K: self.stiffness_matrix(state),
         }
+    }
+}
+
+impl Matrices {
+    /// Static stiffness of the loaded tyre at its contact point, [longitudinal, vertical], N/m:
+    /// a point force at the base divided by the displacement of the base node it causes, with
+    /// the wheel centre held (K^-1 of the linearised stationary state).
+    pub fn contact_stiffness(&self) -> Result<[f64; 2]> {
+        let ring = &self.ring;
+        let mut lu = SparseLu::with_symbolic(ring.symbolic().clone(), &self.K)?;
+        let mut out = [0.0; 2];
+        for (k, (fx, fz)) in [(1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
+            let mut x = ring.base_force_vector(fx, fz);
+            lu.solve_in_place(&mut x)?;
+            // Displacement of the base node along the force, from its (u_R, u_theta) components.
+            let (er, et) = (crate::ring::frame::e_r(0.0), crate::ring::frame::e_theta(0.0));
+            let along = if k == 0 { x[0] * er[0] + x[1] * et[0] } else { x[0] * er[1] + x[1] * et[1] };
+            out[k] = 1.0 / along;
+        }
+        Ok(out)
     }
 }

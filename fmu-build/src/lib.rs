@@ -1,0 +1,194 @@
+//! Packaging of the FMUs: build each model's shared library in release, generate its
+//! `modelDescription.xml` and documentation from the model's variable table, and zip the
+//! `.fmu` (deterministically: fixed timestamps and file order).
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use fmi2_cs::{Causality, ModelDescription, ScalarVariable, VarType, model_description_xml};
+
+/// What it takes to package one FMU.
+pub struct FmuSpec {
+    pub description: &'static ModelDescription,
+    /// The workspace package of the `cdylib` exporting the C API, and its library name.
+    pub cdylib_package: &'static str,
+    pub cdylib_name: &'static str,
+    /// The model's prose for `documentation/index.html` (an HTML fragment).
+    pub documentation: &'static str,
+    /// Where the checked-in model description lives, relative to the workspace root.
+    pub checked_in_description: &'static str,
+}
+
+/// The RingTire FMU.
+pub fn ringtire() -> FmuSpec {
+    FmuSpec {
+        description: &ringtire_fmu::DESCRIPTION,
+        cdylib_package: "ringtire-cdylib",
+        cdylib_name: "ringtire_cdylib",
+        documentation: ringtire_fmu::documentation::PROSE,
+        checked_in_description: "modelDescription/modelDescription.xml",
+    }
+}
+
+/// Every FMU of the workspace.
+pub fn all() -> Vec<FmuSpec> {
+    vec![ringtire()]
+}
+
+/// The workspace root (the parent of this crate).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("fmu-build lives in the workspace").to_path_buf()
+}
+
+/// Cargo's target directory: `$CARGO_TARGET_DIR` or `<workspace>/target`.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"))
+}
+
+/// The generated model description, after validating the variable table.
+pub fn model_description(spec: &FmuSpec) -> Result<String, String> {
+    spec.description.validate().map_err(|e| format!("{} variable table: {e}", spec.description.model_identifier))?;
+    Ok(model_description_xml(spec.description))
+}
+
+/// The cargo profile of the FMU libraries (release without debug information).
+pub const PROFILE: &str = "fmu-release";
+
+/// Builds the shared libraries of `specs` in release (one cargo invocation) and returns their
+/// paths in the same order.
+pub fn build_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(workspace_root()).args(["build", "--profile", PROFILE]);
+    for s in specs {
+        cmd.args(["-p", s.cdylib_package]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build of the FMU libraries failed ({status})"));
+    }
+    specs
+        .iter()
+        .map(|s| {
+            let lib = target_dir().join(PROFILE).join(format!("lib{}.so", s.cdylib_name));
+            if lib.is_file() { Ok(lib) } else { Err(format!("{} was not built", lib.display())) }
+        })
+        .collect()
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+fn fmt_opt(x: Option<f64>) -> String {
+    x.map(|v| format!("{v}")).unwrap_or_default()
+}
+
+fn variable_row(desc: &ModelDescription, v: &ScalarVariable) -> String {
+    let (kind, start, range) = match v.kind {
+        VarType::Real { start, .. } => {
+            let (lo, hi) = desc.effective_real_bounds(v);
+            let range = if lo.is_some() || hi.is_some() {
+                format!("[{}, {}]", fmt_opt(lo), fmt_opt(hi))
+            } else {
+                String::new()
+            };
+            ("Real", fmt_opt(start), range)
+        }
+        VarType::Integer { start, min, max } => {
+            let range = match (min, max) {
+                (None, None) => String::new(),
+                (lo, hi) => format!(
+                    "[{}, {}]",
+                    lo.map(|x| x.to_string()).unwrap_or_default(),
+                    hi.map(|x| x.to_string()).unwrap_or_default()
+                ),
+            };
+            ("Integer", start.map(|x| x.to_string()).unwrap_or_default(), range)
+        }
+        VarType::Boolean { start } => ("Boolean", start.map(|x| x.to_string()).unwrap_or_default(), String::new()),
+        VarType::String { start } => ("String", start.map(str::to_string).unwrap_or_default(), String::new()),
+    };
+    format!(
+        "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        escape(v.name),
+        v.causality.as_str(),
+        v.variability.as_str(),
+        kind,
+        escape(desc.effective_unit(v).unwrap_or("")),
+        escape(&start),
+        escape(&range),
+        escape(v.description.unwrap_or("")),
+    )
+}
+
+/// `documentation/index.html`: the model's prose followed by the variable table generated from
+/// the description.
+pub fn documentation_html(spec: &FmuSpec) -> String {
+    let d = spec.description;
+    let mut html = String::new();
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{name}</title>\n<style>\n\
+         body {{ font-family: sans-serif; max-width: 72em; margin: 2em auto; line-height: 1.45; }}\n\
+         table {{ border-collapse: collapse; }} td, th {{ border: 1px solid #bbb; padding: 0.2em 0.5em; vertical-align: top; }}\n\
+         th {{ background: #eee; }} code {{ white-space: nowrap; }}\n</style>\n</head>\n<body>\n<h1>{name}</h1>\n\
+         <p>{desc}</p>\n<p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, version {version}, GUID <code>{guid}</code>.</p>\n",
+        name = escape(d.model_name),
+        desc = escape(d.description.unwrap_or("")),
+        id = escape(d.model_identifier),
+        version = escape(d.version.unwrap_or("")),
+        guid = d.guid(),
+    );
+    html.push_str(spec.documentation);
+    html.push_str(
+        "\n<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th>\
+         <th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n",
+    );
+    let order = [
+        Causality::Parameter,
+        Causality::Input,
+        Causality::Output,
+        Causality::CalculatedParameter,
+        Causality::Local,
+        Causality::Independent,
+    ];
+    for c in order {
+        for v in d.variables.iter().filter(|v| v.causality == c) {
+            html.push_str(&variable_row(d, v));
+        }
+    }
+    html.push_str("</table>\n</body>\n</html>\n");
+    html
+}
+
+/// Writes `<out_dir>/<modelIdentifier>.fmu` from the shared library at `library`.
+pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    let xml = model_description(spec)?;
+    let so = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
+    let id = spec.description.model_identifier;
+    let path = out_dir.join(format!("{id}.fmu"));
+    let tmp = out_dir.join(format!(".{id}.fmu.tmp"));
+    let file = std::fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644);
+    let doc = documentation_html(spec);
+    let entries: [(String, &[u8], u32); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+        (format!("binaries/linux64/{id}.so"), &so, 0o755),
+        ("documentation/index.html".into(), doc.as_bytes(), 0o644),
+    ];
+    for (name, data, mode) in entries {
+        zip.start_file(name.as_str(), options.unix_permissions(mode)).map_err(|e| format!("zip {name}: {e}"))?;
+        zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
+    }
+    zip.finish().map_err(|e| format!("zip: {e}"))?;
+    std::fs::rename(&tmp, &path).map_err(|e| format!("cannot move {} into place: {e}", path.display()))?;
+    Ok(path)
+}

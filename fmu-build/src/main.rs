@@ -1,0 +1,61 @@
+//! `fmu-build`: builds and packages the workspace's FMUs into `target/fmu/`.
+//!
+//! ```text
+//! cargo run -p fmu-build --release                            # build and package
+//! cargo run -p fmu-build --release -- --out DIR               # another output directory
+//! cargo run -p fmu-build --release -- --write-model-description  # refresh modelDescription/
+//! ```
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+fn run() -> Result<(), String> {
+    let mut out = fmu_build::target_dir().join("fmu");
+    let mut write_description = false;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
+            "--write-model-description" => write_description = true,
+            "-h" | "--help" => {
+                println!("usage: fmu-build [--out DIR] [--write-model-description]");
+                return Ok(());
+            }
+            other => return Err(format!("unknown argument `{other}` (see --help)")),
+        }
+    }
+    let specs = fmu_build::all();
+    let root = fmu_build::workspace_root();
+    for spec in &specs {
+        let xml = fmu_build::model_description(spec)?;
+        let checked_in = root.join(spec.checked_in_description);
+        if write_description {
+            if let Some(dir) = checked_in.parent() {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            std::fs::write(&checked_in, &xml).map_err(|e| format!("{}: {e}", checked_in.display()))?;
+            println!("wrote {}", checked_in.display());
+        } else if std::fs::read_to_string(&checked_in).ok().as_deref() != Some(xml.as_str()) {
+            eprintln!(
+                "warning: {} differs from the generated model description; refresh it with --write-model-description",
+                checked_in.display()
+            );
+        }
+    }
+    let libraries = fmu_build::build_libraries(&specs)?;
+    for (spec, lib) in specs.iter().zip(&libraries) {
+        let fmu = fmu_build::write_fmu(spec, lib, &out)?;
+        println!("wrote {}", fmu.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("fmu-build: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

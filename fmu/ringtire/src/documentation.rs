@@ -1,0 +1,76 @@
+//! The prose of the FMU's `documentation/index.html` (the packager appends the variable table,
+//! generated from [`crate::variables`]).
+
+/// An HTML fragment.
+pub const PROSE: &str = r#"
+<h2>What the model is</h2>
+<p>RingTire implements the nonlinear circular ring model with rotating effects of
+T. D. Vu, D. Duhamel, Z. Abbadi, H.-P. Yin and A. Gaudin, <em>A nonlinear circular ring model with
+rotating effects for tire vibrations</em> (Universit&eacute; Paris-Est, Laboratoire Navier, and PSA
+Peugeot Citro&euml;n). The tread and belt are a Timoshenko ring (radius <code>R</code>, section
+<code>thickness</code> &times; <code>width</code>) on radial and tangential springs (the sidewalls,
+<code>kR</code>, <code>kTheta</code> per unit length of ring), inflated by a follower pressure, rotating
+at <code>Omega</code> (Eulerian description: the loaded shape stands still while the material flows
+through it) and pressed by the vehicle <code>load</code> at its base node.</p>
+<p>At initialisation Newton's method (with load continuation) solves the nonlinear stationary state
+(eq. 61 of the paper); its linearisation gives the mass, gyroscopic and stiffness matrices
+M, C, K (eq. 75-81). Each communication step then advances the vibration M a + (C + D) v + K u = f
+with an implicit Newmark (or generalised-alpha) integrator, D being Rayleigh damping
+<code>alphaM</code> M + <code>betaK</code> K. The default discretisation (<code>scheme</code> = 1)
+evaluates the section forces at the mid-points between nodes and is written so that all internal,
+pressure and centripetal forces cancel over the ring: the stationary wheel-centre force equals
+<code>load</code> to round-off and a tyre at rest stays at rest. <code>scheme</code> = 2 is the
+paper's collocated scheme, which locks (frequencies too high) and is provided for comparison.</p>
+
+<h2>Frames and signs</h2>
+<ul>
+<li>Vehicle frame: x forward, z up. The wheel rolls forward for <code>Omega</code> &gt; 0
+(road speed <code>Omega</code> &middot; <code>R</code>).</li>
+<li><code>hubFx</code>, <code>hubFz</code>: total force of the tyre on the wheel centre; at rest
+<code>hubFz</code> = <code>load</code> and <code>hubFx</code> = 0.</li>
+<li><code>baseFx</code>, <code>baseFz</code>: dynamic contact force applied to the base node on top of
+the stationary load (an upward <code>baseFz</code> pushes the base towards the wheel centre).</li>
+<li><code>hubX</code>, <code>hubZ</code>: displacement of the wheel centre from its stationary
+position; it moves the far ends of all sidewall springs.</li>
+<li><code>baseU</code>: radial displacement of the base node, positive outwards (downwards);
+<code>baseW</code>: tangential displacement, positive along the material flow (backwards when rolling
+forward). Both are totals (stationary + dynamic).</li>
+</ul>
+
+<h2>Inputs across a communication step</h2>
+<p>The values set before <code>fmi2DoStep(t, h)</code> are the input values at the end of the step,
+<code>t + h</code>; during the step the FMU interpolates linearly from the values in effect at
+<code>t</code> (the previous ones). The forcing is thus continuous, which keeps the undamped stiff
+(membrane and shear) modes of the ring quiet, and an input that is linear over each step is followed
+exactly. Consequently the outputs at a communication point do not depend on the inputs set at that
+point (the model structure declares no direct feedthrough, so couplings have no algebraic loop). A
+master that samples a known signal at the start of each step sees it delayed by one step
+<code>h</code>; to avoid that, set the value for <code>t + h</code> before stepping from
+<code>t</code>. A step of <code>h</code> is split into ceil(<code>h</code> / <code>maxStep</code>) equal
+internal steps; the effective matrix is factorised once per internal step size and cached, so
+variable communication steps are cheap.</p>
+
+<h2>Validity range and recommended settings</h2>
+<ul>
+<li>Frequencies 0-400 Hz (the ring's in-plane modes; no cavity, rim, or out-of-plane modes).</li>
+<li>Small vibrations about the stationary state (the dynamics are linearised); the stationary state
+itself is geometrically nonlinear. The sidewall springs are linear (displacements small against
+their length); states with displacements above R/2 are rejected.</li>
+<li>Point contact at the base node: <code>baseFx</code>/<code>baseFz</code> are forces, not a road
+profile.</li>
+<li><code>nodes</code> = 128 resolves the modes below 700 Hz within 0.5 %; the default
+<code>maxStep</code> = 1e-4 s gives a period error of (2 &pi; f maxStep)<sup>2</sup>/12, 0.5 % at
+400 Hz. The time step is unconditionally stable (1e-3 s steps stay bounded).</li>
+<li>The paper's model has no damping, and neither do the defaults. For time-domain work add light
+damping, for example <code>alphaM</code> = 10 1/s and <code>betaK</code> = 2e-5 s (about 1.5 % of
+critical at 150 Hz, and strong damping of the grid-scale modes), or use
+<code>integrator</code> = 2 (generalised-alpha, <code>rhoInf</code> = 0.9).</li>
+<li><code>verticalStiffness</code> and <code>longitudinalStiffness</code> are the static stiffnesses
+at the contact point of the loaded, rotating tyre with the wheel centre held.</li>
+</ul>
+
+<h2>How to cite</h2>
+<p>Please cite the model's paper: T. D. Vu, D. Duhamel, Z. Abbadi, H.-P. Yin, A. Gaudin,
+"A nonlinear circular ring model with rotating effects for tire vibrations", and RingTire as the
+implementation.</p>
+"#;

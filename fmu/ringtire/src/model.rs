@@ -1,0 +1,310 @@
+//! RingTire as an FMI 2.0 Co-Simulation model: parameters from the store, the stationary state
+//! and matrices at initialisation, the integrator in `do_step`.
+
+use std::sync::Arc;
+
+use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
+use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, Method, Rayleigh};
+use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
+
+use crate::variables::{DESCRIPTION, boolean as b, integer as i, real as r};
+
+/// Everything derived from the parameters: the stationary state, the linearised system and
+/// the calculated parameters. Immutable and shared between snapshots.
+#[derive(Debug)]
+struct Prepared {
+    sys: Arc<LinearRing>,
+    method: Method,
+    max_step: f64,
+    newton_iterations: usize,
+    newton_residual: f64,
+    contact_stiffness: [f64; 2],
+}
+
+/// The settings read from the store.
+struct Settings {
+    params: RingParams,
+    scheme: Scheme,
+    nonlinear: bool,
+    rayleigh: Rayleigh,
+    method: Method,
+    max_step: f64,
+}
+
+fn settings(v: &Store) -> Result<Settings, ModelError> {
+    let nodes = v.integer(i::NODES);
+    let params = RingParams {
+        E: v.real(r::E),
+        rho: v.real(r::RHO),
+        R: v.real(r::R),
+        e: v.real(r::THICKNESS),
+        b: v.real(r::WIDTH),
+        nu: v.real(r::NU),
+        kR: v.real(r::K_R),
+        ktheta: v.real(r::K_THETA),
+        p: v.real(r::PRESSURE),
+        F: v.real(r::LOAD),
+        Omega: v.real(r::OMEGA),
+        nodes: usize::try_from(nodes).unwrap_or(0),
+    };
+    let scheme = match v.integer(i::SCHEME) {
+        1 => Scheme::Staggered,
+        2 => Scheme::Collocated,
+        s => return Err(ModelError::error(format!("parameter `scheme` = {s} is outside the allowed range {{1, 2}}"))),
+    };
+    let method = match v.integer(i::INTEGRATOR) {
+        1 => Method::Newmark { beta: v.real(r::NEWMARK_BETA), gamma: v.real(r::NEWMARK_GAMMA) },
+        2 => Method::GeneralizedAlpha { rho_inf: v.real(r::RHO_INF) },
+        s => {
+            return Err(ModelError::error(format!(
+                "parameter `integrator` = {s} is outside the allowed range {{1, 2}}"
+            )));
+        }
+    };
+    Ok(Settings {
+        params,
+        scheme,
+        nonlinear: v.boolean(b::NONLINEAR),
+        rayleigh: Rayleigh { alpha_m: v.real(r::ALPHA_M), beta_k: v.real(r::BETA_K) },
+        method,
+        max_step: v.real(r::MAX_STEP),
+    })
+}
+
+fn inputs(v: &Store) -> Inputs {
+    Inputs {
+        base_fx: v.real(r::BASE_FX),
+        base_fz: v.real(r::BASE_FZ),
+        hub_x: v.real(r::HUB_X),
+        hub_z: v.real(r::HUB_Z),
+    }
+}
+
+fn error(e: ringtire::Error) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+impl Prepared {
+    fn new(v: &Store, ctx: &mut Context<'_>) -> Result<Self, ModelError> {
+        let s = settings(v)?;
+        s.method.validate().map_err(error)?;
+        if !(s.max_step.is_finite() && s.max_step > 0.0) {
+            return Err(ModelError::error(format!("parameter `maxStep` = {} s must be > 0", s.max_step)));
+        }
+        let ring = Ring::new(s.params, s.scheme).map_err(error)?;
+        let state = ring.stationary(&NewtonOptions { linear: !s.nonlinear, ..Default::default() }).map_err(error)?;
+        if ctx.is_enabled("logInit") {
+            for rec in &state.log {
+                ctx.log(
+                    "logInit",
+                    Status::Ok,
+                    &format!(
+                        "Newton: load fraction {:.4}, iteration {}, residual {:.3e} (relative {:.3e}), increment {:.3e}",
+                        rec.lambda, rec.iteration, rec.residual, rec.residual_relative, rec.increment
+                    ),
+                );
+            }
+        }
+        let matrices = ring.linearise(&state);
+        let contact_stiffness = matrices.contact_stiffness().map_err(error)?;
+        let sys = Arc::new(LinearRing::new(matrices, s.rayleigh).map_err(error)?);
+        ctx.log(
+            "logInit",
+            Status::Ok,
+            &format!(
+                "stationary state: {} Newton iterations in {} continuation steps, base u = {:.6e} m, hub force z = {:.6} N",
+                state.iterations,
+                state.continuation_steps,
+                state.q[0],
+                ring.hub_force(&state.q)[1]
+            ),
+        );
+        Ok(Prepared {
+            sys,
+            method: s.method,
+            max_step: s.max_step,
+            newton_iterations: state.iterations,
+            newton_residual: state.residual_relative,
+            contact_stiffness,
+        })
+    }
+
+    fn publish_calculated(&self, v: &mut Store) {
+        let q = &self.sys.matrices.q_stationary;
+        v.set_real(r::STATIC_BASE_U, q[0]);
+        v.set_real(r::STATIC_BASE_W, q[1]);
+        v.set_real(r::STATIC_HUB_FZ, self.sys.matrices.ring.hub_force(q)[1]);
+        v.set_real(r::LONGITUDINAL_STIFFNESS, self.contact_stiffness[0]);
+        v.set_real(r::VERTICAL_STIFFNESS, self.contact_stiffness[1]);
+        v.set_real(r::NEWTON_RESIDUAL, self.newton_residual);
+        v.set_integer(i::NEWTON_ITERATIONS, i32::try_from(self.newton_iterations).unwrap_or(i32::MAX));
+    }
+}
+
+/// The RingTire FMU model.
+#[derive(Clone, Default)]
+pub struct RingTire {
+    /// The stationary state for the parameters at `revision` of the store (computed lazily in
+    /// Initialization Mode, kept afterwards).
+    prepared: Option<(u64, Arc<Prepared>)>,
+    /// The integrator, after fmi2ExitInitializationMode.
+    integrator: Option<Integrator>,
+}
+
+impl RingTire {
+    /// The prepared state for the current parameters, recomputed when a parameter changed.
+    fn prepare(&mut self, v: &Store, ctx: &mut Context<'_>) -> Result<Arc<Prepared>, ModelError> {
+        let revision = v.parameter_revision();
+        if let Some((rev, p)) = &self.prepared
+            && *rev == revision
+        {
+            return Ok(p.clone());
+        }
+        let p = Arc::new(Prepared::new(v, ctx)?);
+        self.prepared = Some((revision, p.clone()));
+        Ok(p)
+    }
+
+    fn publish_outputs(&self, v: &mut Store) {
+        let out = match &self.integrator {
+            Some(it) => it.outputs(),
+            None => return,
+        };
+        v.set_real(r::HUB_FX, out.hub_fx);
+        v.set_real(r::HUB_FZ, out.hub_fz);
+        v.set_real(r::BASE_U, out.base_u);
+        v.set_real(r::BASE_W, out.base_w);
+        v.set_real(r::ENERGY, out.energy);
+    }
+
+    fn start_integrator(&mut self, p: &Arc<Prepared>, v: &Store, time: f64) -> Result<Integrator, ModelError> {
+        Integrator::new(p.sys.clone(), p.method, p.max_step, inputs(v), time).map_err(error)
+    }
+}
+
+/// Version of the model's FMU-state payload.
+const PAYLOAD_VERSION: u32 = 1;
+
+impl Model for RingTire {
+    const STATE_VERSION: u32 = PAYLOAD_VERSION;
+
+    fn description() -> &'static ModelDescription {
+        &DESCRIPTION
+    }
+
+    fn new() -> Self {
+        RingTire::default()
+    }
+
+    fn exit_initialization_mode(&mut self, v: &mut Store, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let p = self.prepare(v, ctx)?;
+        let it = self.start_integrator(&p, v, ctx.time())?;
+        self.integrator = Some(it);
+        p.publish_calculated(v);
+        self.publish_outputs(v);
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, v: &mut Store, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        if self.integrator.is_none() {
+            // Initialization Mode: the stationary state for the current parameters, at rest.
+            let p = self.prepare(v, ctx)?;
+            let it = self.start_integrator(&p, v, ctx.time())?;
+            p.publish_calculated(v);
+            let out = it.outputs();
+            v.set_real(r::HUB_FX, out.hub_fx);
+            v.set_real(r::HUB_FZ, out.hub_fz);
+            v.set_real(r::BASE_U, out.base_u);
+            v.set_real(r::BASE_W, out.base_w);
+            v.set_real(r::ENERGY, out.energy);
+            return Ok(());
+        }
+        // No direct feedthrough: inputs set now act over the next step.
+        self.publish_outputs(v);
+        Ok(())
+    }
+
+    fn do_step(&mut self, v: &mut Store, _t: f64, h: f64, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let it = self.integrator.as_mut().ok_or_else(|| ModelError::error("model not initialised"))?;
+        let before = it.factorisations();
+        it.advance(h, &inputs(v)).map_err(error)?;
+        if it.factorisations() != before && ctx.is_enabled("logStep") {
+            let steps = (h / it.max_step()).ceil();
+            ctx.log(
+                "logStep",
+                Status::Ok,
+                &format!("new step size {:.6e} s ({steps} sub-steps of the {h:.6e} s communication step): effective matrix factorised", h / steps),
+            );
+        }
+        self.publish_outputs(v);
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let Some(it) = &self.integrator else {
+            out.push(0);
+            return;
+        };
+        out.push(1);
+        let s = it.state();
+        let put = |out: &mut Vec<u8>, x: f64| out.extend_from_slice(&x.to_le_bytes());
+        put(out, s.time);
+        for x in
+            [s.inputs.base_fx, s.inputs.base_fz, s.inputs.hub_x, s.inputs.hub_z, s.hub_velocity[0], s.hub_velocity[1]]
+        {
+            put(out, x);
+        }
+        // The unknown count, stored as the bit pattern of an f64 word.
+        out.extend_from_slice(&(s.u.len() as u64).to_le_bytes());
+        for vec in [&s.u, &s.v, &s.a] {
+            for &x in vec.iter() {
+                put(out, x);
+            }
+        }
+    }
+
+    fn restore_state(v: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError> {
+        let bad = |what: &str| ModelError::error(format!("RingTire state payload: {what}"));
+        let (&flag, rest) = bytes.split_first().ok_or_else(|| bad("empty"))?;
+        let mut model = RingTire::default();
+        match flag {
+            0 if rest.is_empty() => return Ok(model),
+            0 => return Err(bad("trailing bytes after an uninitialised state")),
+            1 => {}
+            f => return Err(bad(&format!("unknown flag {f}"))),
+        }
+        if rest.len() % 8 != 0 {
+            return Err(bad("length is not a whole number of 8-byte words"));
+        }
+        let mut words = rest.chunks_exact(8).map(|w| f64::from_le_bytes(w.try_into().expect("8 bytes")));
+        let mut take = |what: &str| words.next().ok_or_else(|| bad(&format!("truncated before {what}")));
+        let time = take("time")?;
+        let mut fields = [0.0; 6];
+        for f in fields.iter_mut() {
+            *f = take("inputs")?;
+        }
+        let n_saved = take("size")?.to_bits();
+        let p = model.prepare(v, ctx)?;
+        let n = p.sys.dim();
+        if n_saved != n as u64 {
+            return Err(bad(&format!("{n_saved} unknowns saved, {n} expected for these parameters")));
+        }
+        let mut read_vec = |what: &str| (0..n).map(|_| take(what)).collect::<Result<Vec<f64>, _>>();
+        let (u, vel, a) = (read_vec("u")?, read_vec("v")?, read_vec("a")?);
+        if rest.len() != 8 * (8 + 3 * n) {
+            return Err(bad("trailing bytes"));
+        }
+        let mut it = model.start_integrator(&p, v, time)?;
+        it.restore(&IntegratorState {
+            time,
+            u,
+            v: vel,
+            a,
+            inputs: Inputs { base_fx: fields[0], base_fz: fields[1], hub_x: fields[2], hub_z: fields[3] },
+            hub_velocity: [fields[4], fields[5]],
+        })
+        .map_err(error)?;
+        model.integrator = Some(it);
+        Ok(model)
+    }
+}

@@ -1,0 +1,265 @@
+//! The RingTire variable table: the one source of truth for names, value references, units,
+//! causalities and start values. The model description (`modelDescription.xml`) and the
+//! FMU's documentation are generated from it.
+
+use fmi2_cs::{
+    BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription,
+    ScalarVariable as Var, UnitDefinition, Variability as V,
+};
+
+/// Real value references.
+pub mod real {
+    pub const E: u32 = 0;
+    pub const RHO: u32 = 1;
+    pub const R: u32 = 2;
+    pub const THICKNESS: u32 = 3;
+    pub const WIDTH: u32 = 4;
+    pub const NU: u32 = 5;
+    pub const K_R: u32 = 6;
+    pub const K_THETA: u32 = 7;
+    pub const PRESSURE: u32 = 8;
+    pub const OMEGA: u32 = 9;
+    pub const LOAD: u32 = 10;
+    pub const ALPHA_M: u32 = 11;
+    pub const BETA_K: u32 = 12;
+    pub const NEWMARK_BETA: u32 = 13;
+    pub const NEWMARK_GAMMA: u32 = 14;
+    pub const MAX_STEP: u32 = 15;
+    pub const RHO_INF: u32 = 16;
+    // Inputs.
+    pub const BASE_FX: u32 = 20;
+    pub const BASE_FZ: u32 = 21;
+    pub const HUB_X: u32 = 22;
+    pub const HUB_Z: u32 = 23;
+    // Outputs.
+    pub const HUB_FX: u32 = 30;
+    pub const HUB_FZ: u32 = 31;
+    pub const BASE_U: u32 = 32;
+    pub const BASE_W: u32 = 33;
+    pub const ENERGY: u32 = 34;
+    // Calculated parameters.
+    pub const STATIC_BASE_U: u32 = 40;
+    pub const STATIC_BASE_W: u32 = 41;
+    pub const STATIC_HUB_FZ: u32 = 42;
+    pub const VERTICAL_STIFFNESS: u32 = 43;
+    pub const LONGITUDINAL_STIFFNESS: u32 = 44;
+    pub const NEWTON_RESIDUAL: u32 = 45;
+}
+
+/// Integer value references (distinct from the Real ones, so that model-structure
+/// dependencies, given as value references, are unambiguous).
+pub mod integer {
+    pub const NODES: u32 = 50;
+    pub const SCHEME: u32 = 51;
+    pub const INTEGRATOR: u32 = 52;
+    pub const NEWTON_ITERATIONS: u32 = 53;
+}
+
+/// Boolean value references.
+pub mod boolean {
+    pub const NONLINEAR: u32 = 60;
+}
+
+use boolean as b;
+use integer as i;
+use real as r;
+
+static UNITS: &[UnitDefinition] = &[
+    UnitDefinition::new("Pa", BaseUnit::ONE.kg(1).m(-1).s(-2)),
+    UnitDefinition::new("N/m2", BaseUnit::ONE.kg(1).m(-1).s(-2)),
+    UnitDefinition::new("kg/m3", BaseUnit::ONE.kg(1).m(-3)),
+    UnitDefinition::new("m", BaseUnit::ONE.m(1)),
+    UnitDefinition::new("1", BaseUnit::ONE),
+    UnitDefinition::new("rad/s", BaseUnit::ONE.rad(1).s(-1)),
+    UnitDefinition::new("N", BaseUnit::ONE.kg(1).m(1).s(-2)),
+    UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2)),
+    UnitDefinition::new("J", BaseUnit::ONE.kg(1).m(2).s(-2)),
+    UnitDefinition::new("s", BaseUnit::ONE.s(1)),
+    UnitDefinition::new("1/s", BaseUnit::ONE.s(-1)),
+];
+
+/// Everything the stationary state depends on.
+const STATIONARY: [u32; 14] = [
+    r::E,
+    r::RHO,
+    r::R,
+    r::THICKNESS,
+    r::WIDTH,
+    r::NU,
+    r::K_R,
+    r::K_THETA,
+    r::PRESSURE,
+    r::OMEGA,
+    r::LOAD,
+    i::NODES,
+    i::SCHEME,
+    b::NONLINEAR,
+];
+
+/// `STATIONARY` followed by the wheel-centre inputs (which move the spring ends).
+const fn with_hub_inputs() -> [u32; 16] {
+    let mut out = [0; 16];
+    let mut k = 0;
+    while k < STATIONARY.len() {
+        out[k] = STATIONARY[k];
+        k += 1;
+    }
+    out[14] = r::HUB_X;
+    out[15] = r::HUB_Z;
+    out
+}
+
+static DEPENDS_STATIONARY: [u32; 14] = STATIONARY;
+static DEPENDS_STATIONARY_AND_HUB: [u32; 16] = with_hub_inputs();
+
+const fn param(name: &'static str, vr: u32, unit: &'static str, start: f64, min: f64, max: f64) -> Var {
+    Var::real(name, vr, C::Parameter, V::Fixed).unit(unit).start(start).min(min).max(max)
+}
+
+static VARIABLES: &[Var] = &[
+    // Ring parameters: Table 2 of the paper.
+    param("E", r::E, "Pa", 2.6611e9, 1e5, 1e12).description("Young modulus of the tread ring"),
+    param("rho", r::RHO, "kg/m3", 1160.7, 1.0, 1e5).description("Density of the tread ring"),
+    param("R", r::R, "m", 0.285, 0.01, 10.0).description("Radius of the ring's neutral fibre"),
+    param("thickness", r::THICKNESS, "m", 0.01, 0.0, 5.0).description("Thickness e of the tread beam (0 < e <= R/2)"),
+    param("width", r::WIDTH, "m", 0.085, 0.0, 10.0).description("Width b of the tread beam (> 0)"),
+    param("nu", r::NU, "1", 0.3, -0.99, 0.5).description("Poisson coefficient (shear modulus G = E / (2 (1 + nu)))"),
+    param("kR", r::K_R, "N/m2", 4.35e6, 0.0, 1e12)
+        .description("Radial sidewall stiffness per unit length of ring (> 0)"),
+    param("kTheta", r::K_THETA, "N/m2", 3.19e5, 0.0, 1e12)
+        .description("Tangential sidewall stiffness per unit length of ring (> 0)"),
+    // Load case.
+    param("pressure", r::PRESSURE, "Pa", 2.5e5, 0.0, 1e7).description("Inflation pressure (follower load p * width)"),
+    param("Omega", r::OMEGA, "rad/s", 100.0, -1e4, 1e4)
+        .description("Rotation speed; positive rolls forward (+x), road speed Omega * R"),
+    param("load", r::LOAD, "N", 2452.5, 0.0, 1e8)
+        .description("Vehicle load: stationary vertical force at the base (the paper's 250 kg)"),
+    // Damping and time integration.
+    param("alphaM", r::ALPHA_M, "1/s", 0.0, 0.0, 1e6).description("Rayleigh damping, mass-proportional coefficient"),
+    param("betaK", r::BETA_K, "s", 0.0, 0.0, 1.0)
+        .description("Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)"),
+    param("newmarkBeta", r::NEWMARK_BETA, "1", 0.25, 0.0, 1.0)
+        .description("Newmark beta (integrator = 1); unconditionally stable for 2 beta >= gamma >= 1/2"),
+    param("newmarkGamma", r::NEWMARK_GAMMA, "1", 0.5, 0.5, 2.0).description("Newmark gamma (integrator = 1)"),
+    param("maxStep", r::MAX_STEP, "s", 1e-4, 1e-9, 1.0)
+        .description("Largest internal time step; a communication step is split into equal sub-steps"),
+    param("rhoInf", r::RHO_INF, "1", 0.9, 0.0, 1.0)
+        .description("High-frequency spectral radius of generalised-alpha (integrator = 2)"),
+    Var::integer("nodes", i::NODES, C::Parameter, V::Fixed)
+        .start_integer(128)
+        .min_integer(8)
+        .max_integer(65536)
+        .description("Number of nodes on the circumference"),
+    Var::integer("scheme", i::SCHEME, C::Parameter, V::Fixed)
+        .start_integer(1)
+        .min_integer(1)
+        .max_integer(2)
+        .description("Discretisation: 1 staggered (converges, balances exactly), 2 collocated (the paper's, locks)"),
+    Var::integer("integrator", i::INTEGRATOR, C::Parameter, V::Fixed)
+        .start_integer(1)
+        .min_integer(1)
+        .max_integer(2)
+        .description("Time integrator: 1 Newmark (newmarkBeta, newmarkGamma), 2 generalised-alpha (rhoInf)"),
+    Var::boolean("nonlinear", b::NONLINEAR, C::Parameter, V::Fixed)
+        .start_boolean(true)
+        .description("Geometrically nonlinear stationary state (false: linear about the undeformed ring)"),
+    // Inputs. Values set before fmi2DoStep(t, h) are reached at t + h, interpolated linearly
+    // from the previous values: outputs at t do not depend on them (no direct feedthrough).
+    Var::real("baseFx", r::BASE_FX, C::Input, V::Continuous)
+        .unit("N")
+        .start(0.0)
+        .description("Dynamic contact force at the base, x (forward)"),
+    Var::real("baseFz", r::BASE_FZ, C::Input, V::Continuous)
+        .unit("N")
+        .start(0.0)
+        .description("Dynamic contact force at the base, z (up)"),
+    Var::real("hubX", r::HUB_X, C::Input, V::Continuous)
+        .unit("m")
+        .start(0.0)
+        .description("Wheel-centre displacement from its stationary position, x (forward)"),
+    Var::real("hubZ", r::HUB_Z, C::Input, V::Continuous)
+        .unit("m")
+        .start(0.0)
+        .description("Wheel-centre displacement from its stationary position, z (up)"),
+    // Outputs.
+    Var::real("hubFx", r::HUB_FX, C::Output, V::Continuous)
+        .unit("N")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
+        .description("Total force of the ring on the wheel centre, x (forward)"),
+    Var::real("hubFz", r::HUB_FZ, C::Output, V::Continuous)
+        .unit("N")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
+        .description("Total force of the ring on the wheel centre, z (up); equals load at rest"),
+    Var::real("baseU", r::BASE_U, C::Output, V::Continuous)
+        .unit("m")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Total radial displacement of the base node (positive outwards, i.e. down)"),
+    Var::real("baseW", r::BASE_W, C::Output, V::Continuous)
+        .unit("m")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description(
+            "Total tangential displacement of the base node (positive along the material flow, i.e. backwards)",
+        ),
+    Var::real("energy", r::ENERGY, C::Output, V::Continuous)
+        .unit("J")
+        .depends_on(&[])
+        .initially_depends_on(&[])
+        .description("Mechanical energy of the vibration about the stationary state"),
+    // Calculated parameters of the stationary state.
+    Var::real("staticBaseU", r::STATIC_BASE_U, C::CalculatedParameter, V::Fixed)
+        .unit("m")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Stationary radial displacement of the base node"),
+    Var::real("staticBaseW", r::STATIC_BASE_W, C::CalculatedParameter, V::Fixed)
+        .unit("m")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Stationary tangential displacement of the base node"),
+    Var::real("staticHubFz", r::STATIC_HUB_FZ, C::CalculatedParameter, V::Fixed)
+        .unit("N")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Stationary vertical wheel-centre force (equals load for the staggered scheme)"),
+    Var::real("verticalStiffness", r::VERTICAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
+        .unit("N/m")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Static vertical stiffness at the contact point of the loaded, rotating tyre"),
+    Var::real("longitudinalStiffness", r::LONGITUDINAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
+        .unit("N/m")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Static longitudinal stiffness at the contact point of the loaded, rotating tyre"),
+    Var::real("newtonResidual", r::NEWTON_RESIDUAL, C::CalculatedParameter, V::Fixed)
+        .unit("1")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Final residual of the stationary solve, relative to the applied force scale"),
+    Var::integer("newtonIterations", i::NEWTON_ITERATIONS, C::CalculatedParameter, V::Fixed)
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Newton iterations of the stationary solve"),
+];
+
+static LOG_CATEGORIES: &[LogCategory] = &[
+    LogCategory::new("logInit", "Stationary solve and linearisation at initialisation"),
+    LogCategory::new("logStep", "Time-step sizes and factorisations"),
+];
+
+/// The RingTire model description.
+pub static DESCRIPTION: ModelDescription = ModelDescription::new("RingTire", "RingTire", VARIABLES)
+    .description(
+        "Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): \
+         rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state",
+    )
+    .author("RingTire developers")
+    .version(env!("CARGO_PKG_VERSION"))
+    .license("MIT OR Apache-2.0")
+    .generation_tool(concat!("RingTire ", env!("CARGO_PKG_VERSION"), " (fmi2-cs)"))
+    .units(UNITS)
+    .log_categories(LOG_CATEGORIES)
+    .default_experiment(DefaultExperiment {
+        start_time: Some(0.0),
+        stop_time: Some(0.1),
+        tolerance: None,
+        step_size: Some(1e-4),
+    })
+    .capabilities(CoSimulationCapabilities::DEFAULT);
