@@ -7,7 +7,7 @@ use std::time::Instant;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::linalg::solvers::SolveCore;
 use faer::{Conj, MatMut};
-use ringtire::dynamics::{Inputs, Integrator, LinearRing, Method, Rayleigh};
+use ringtire::dynamics::{Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::sparse::{CscMat, SparseLu};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
@@ -82,7 +82,8 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("integrator (block LU)", nodes), &nodes, |b, _| {
             b.iter(|| it.advance(DT, &inputs).unwrap())
         });
-        let keff = it.effective_matrix(DT);
+        let (a, b, c) = it.effective_weights(DT);
+        let keff = sys.effective_matrix(0, a, b, c);
         let mut sparse = SparseLu::new(&keff).unwrap();
         let mut r1 = Reference::new(&sys);
         group.bench_with_input(BenchmarkId::new("faer sparse LU", nodes), &nodes, |b, _| {

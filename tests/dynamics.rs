@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use faer::c64;
-use ringtire::dynamics::{Inputs, Integrator, LinearRing, Method, Rayleigh};
+use ringtire::dynamics::{Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
 
 fn system(params: RingParams, rayleigh: Rayleigh) -> Arc<LinearRing> {
@@ -230,6 +230,9 @@ fn a_static_hub_displacement_moves_the_free_ring_rigidly() {
     assert!((out.hub_fz - load).abs() < 1e-6 * load, "hub force {}", out.hub_fz);
     assert!(out.hub_fx.abs() < 1e-6 * load);
     assert!((out.base_u - (q[0] - dz)).abs() < 1e-9, "base u {}", out.base_u);
+    // Carried along rigidly, the ring holds no vibration energy (the springs are not deflected).
+    let spring_energy_if_measured_from_rest = 0.5 * sys.s_hub_zz() * dz * dz;
+    assert!(out.energy < 1e-9 * spring_energy_if_measured_from_rest, "energy {} J", out.energy);
 }
 
 #[test]
@@ -240,7 +243,6 @@ fn sub_steps_and_the_factorisation_cache() {
     let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     a.advance(1e-3, &target).unwrap();
     assert_eq!(a.factorisations(), 1);
-    assert_eq!(a.uses_block_lu(1e-4), Some(true));
     // ... equals ten requests of 0.1 ms along the same linear input ramp.
     let mut b = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     for j in 1..=10 {
@@ -258,6 +260,43 @@ fn sub_steps_and_the_factorisation_cache() {
         c.advance(h * (1.0 + (k % 3) as f64 * 2e-16), &target).unwrap();
     }
     assert_eq!(c.factorisations(), 2);
+}
+
+#[test]
+fn a_restored_state_reproduces_a_run_with_jittered_step_sizes_bit_for_bit() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let drive = |it: &mut Integrator<LinearRing>, k0: usize, k1: usize| -> Vec<f64> {
+        (k0..k1)
+            .map(|k| {
+                // Step sizes as a master's clock makes them: differences of accumulated times.
+                let (t0, t1) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
+                it.advance(t1 - t0, &Inputs { base_fz: 100.0 * (k as f64).sin(), ..zero() }).unwrap();
+                it.outputs().hub_fz
+            })
+            .collect()
+    };
+    let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+    drive(&mut a, 0, 20);
+    let saved = a.state().clone();
+    let tail = drive(&mut a, 20, 60);
+    // A fresh integrator (empty factorisation cache) continues from the saved state.
+    let mut b = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
+    b.restore(&saved).unwrap();
+    assert_eq!(drive(&mut b, 20, 60), tail);
+}
+
+#[test]
+fn an_input_outside_the_linear_range_is_refused() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let mut it = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
+    it.advance(1e-3, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+    let before = it.state().clone();
+    let e = it.advance(1e-3, &Inputs { base_fz: 1e7, ..zero() }).unwrap_err();
+    assert!(e.to_string().contains("exceeds R/2"), "{e}");
+    assert_eq!(it.state(), &before);
+    let e = it.advance(1e-3, &Inputs { base_fz: 1e160, ..zero() }).unwrap_err();
+    assert!(e.to_string().contains("R/2") || e.to_string().contains("finite"), "{e}");
+    assert_eq!(it.state(), &before);
 }
 
 #[test]

@@ -637,7 +637,8 @@ impl<M: Model> Instance<M> {
         Status::Ok
     }
 
-    /// `fmi2SetReal`: NaN and values outside `[min, max]` are refused.
+    /// `fmi2SetReal`: NaN, infinities (the models of this layer work with finite values) and
+    /// values outside `[min, max]` are refused.
     pub(crate) fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status {
         self.set_values(
             Func::SetReal,
@@ -648,6 +649,12 @@ impl<M: Model> Instance<M> {
                 if x.is_nan() {
                     return Err(format!(
                         "value NaN for variable \"{}\" (vr {}) is not a number",
+                        var.name, var.value_reference
+                    ));
+                }
+                if x.is_infinite() {
+                    return Err(format!(
+                        "value {x} for variable \"{}\" (vr {}) is not finite",
                         var.name, var.value_reference
                     ));
                 }
@@ -1398,6 +1405,9 @@ mod tests {
         let (mut i, log) = ready();
         assert_eq!(i.set_real(Some(&[1, 1]), Some(&[2.0, f64::NAN])), Status::Error);
         assert_eq!(last(&log), "fmi2SetReal: value NaN for variable \"u\" (vr 1) is not a number");
+        let (mut i, log) = ready();
+        assert_eq!(i.set_real(Some(&[1]), Some(&[f64::NEG_INFINITY])), Status::Error);
+        assert_eq!(last(&log), "fmi2SetReal: value -inf for variable \"u\" (vr 1) is not finite");
         let (mut i, log) = ready();
         assert_eq!(i.set_real(Some(&[1, 99]), Some(&[2.0, 1.0])), Status::Error);
         assert_eq!(last(&log), "fmi2SetReal: unknown value reference 99: Lag has no Real variable with it");

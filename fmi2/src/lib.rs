@@ -60,6 +60,7 @@
 
 #[doc(hidden)]
 pub mod abi;
+pub mod bytes;
 pub mod description;
 mod export;
 mod instance;

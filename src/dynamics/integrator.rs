@@ -2,10 +2,8 @@
 
 use std::sync::Arc;
 
-use crate::dynamics::block::{BlockCyclicLu, BlockCyclicMat};
-use crate::dynamics::system::{Inputs, LinearRing, Outputs};
+use crate::dynamics::{Inputs, LinearSystem, Solve};
 use crate::error::{Error, Result};
-use crate::sparse::{CscMat, SparseLu};
 
 /// The time-stepping scheme.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,29 +69,10 @@ impl Method {
     }
 }
 
-/// A factorised effective matrix for one step size.
-enum Factor {
-    /// The block-cyclic LU (fast path).
-    Block(BlockCyclicLu),
-    /// faer's general sparse LU, if the block elimination was rejected.
-    General(Box<SparseLu<f64>>),
-}
-
-impl Factor {
-    fn solve_in_place(&mut self, x: &mut [f64]) -> Result<()> {
-        match self {
-            Factor::Block(lu) => {
-                lu.solve_in_place(x);
-                Ok(())
-            }
-            Factor::General(lu) => lu.solve_in_place(x),
-        }
-    }
-}
-
 struct CacheEntry {
     dt: f64,
-    factor: Factor,
+    mode: u8,
+    factor: Arc<dyn Solve>,
     last_used: u64,
 }
 
@@ -106,16 +85,22 @@ pub struct IntegratorState {
     pub a: Vec<f64>,
     /// Inputs in effect at `time`.
     pub inputs: Inputs,
-    /// Wheel-centre velocity of the last interval, m/s.
-    pub hub_velocity: [f64; 2],
+    /// Rates (per second) of the inputs over the last interval.
+    pub rates: Inputs,
+    /// The system's configuration (e.g. contact closed or open).
+    pub mode: u8,
+    /// The canonical step sizes, most recently used first: a requested step within 1e-9
+    /// relative of one of them is taken as that one (master clocks drift by a few ULPs). Part of
+    /// the state, so that a restored run picks the same step sizes bit for bit.
+    pub steps: Vec<f64>,
 }
 
-/// Advances the linearised ring in time.
+/// Advances a [`LinearSystem`] in time.
 ///
-/// Cloning copies the state and the block-LU factorisations (cheap: 360 bytes per node and step
-/// size); a general sparse LU fallback is not copied and is recomputed on demand.
-pub struct Integrator {
-    sys: Arc<LinearRing>,
+/// Cloning is cheap: the state vectors are copied, the system and the cached factorisations are
+/// shared.
+pub struct Integrator<S: LinearSystem> {
+    sys: Arc<S>,
     method: Method,
     w: Weights,
     max_step: f64,
@@ -124,62 +109,66 @@ pub struct Integrator {
     factorisations: usize,
     state: IntegratorState,
     backup: IntegratorState,
-    f_now: Vec<f64>,
     rhs: Vec<f64>,
     tmp: Vec<f64>,
+    v_new: Vec<f64>,
+    a_new: Vec<f64>,
 }
 
-impl Clone for Integrator {
+impl<S: LinearSystem> Clone for Integrator<S> {
     fn clone(&self) -> Self {
-        let cache = self
-            .cache
-            .iter()
-            .filter_map(|e| match &e.factor {
-                Factor::Block(lu) => {
-                    Some(CacheEntry { dt: e.dt, factor: Factor::Block(lu.clone()), last_used: e.last_used })
-                }
-                Factor::General(_) => None,
-            })
-            .collect();
         Self {
             sys: self.sys.clone(),
             method: self.method,
             w: self.w,
             max_step: self.max_step,
-            cache,
+            cache: self
+                .cache
+                .iter()
+                .map(|e| CacheEntry { dt: e.dt, mode: e.mode, factor: e.factor.clone(), last_used: e.last_used })
+                .collect(),
             clock: self.clock,
             factorisations: self.factorisations,
             state: self.state.clone(),
             backup: self.backup.clone(),
-            f_now: self.f_now.clone(),
             rhs: self.rhs.clone(),
             tmp: self.tmp.clone(),
+            v_new: self.v_new.clone(),
+            a_new: self.a_new.clone(),
         }
     }
 }
 
-/// Number of step sizes whose factorisations are kept.
-const CACHE_SIZE: usize = 4;
+/// Number of (step size, configuration) pairs whose factorisations are kept.
+const CACHE_SIZE: usize = 6;
 /// Step sizes within this relative distance of a cached one reuse it (master clocks drift by a
 /// few ULPs).
 const DT_MATCH: f64 = 1e-9;
 
-impl Integrator {
-    /// An integrator at rest in the stationary state (u = v = 0) with the given inputs at
-    /// `time`; the initial acceleration is consistent: M a0 = f0 - (C + D) v0 - K u0.
-    pub fn new(sys: Arc<LinearRing>, method: Method, max_step: f64, inputs: Inputs, time: f64) -> Result<Self> {
+impl<S: LinearSystem> Integrator<S> {
+    /// An integrator at rest in the reference state (u = v = 0) with the given inputs at
+    /// `time`; the initial acceleration is consistent: M a0 = f0 - C v0 - K u0.
+    pub fn new(sys: Arc<S>, method: Method, max_step: f64, inputs: Inputs, time: f64) -> Result<Self> {
         method.validate()?;
         if !(max_step.is_finite() && max_step > 0.0) {
             return Err(Error::Invalid(format!("maxStep = {max_step} s must be finite and > 0")));
         }
         inputs.validate()?;
         let n = sys.dim();
-        let state =
-            IntegratorState { time, u: vec![0.0; n], v: vec![0.0; n], a: vec![0.0; n], inputs, hub_velocity: [0.0; 2] };
+        let mode = sys.initial_mode(&inputs);
+        let state = IntegratorState {
+            time,
+            u: vec![0.0; n],
+            v: vec![0.0; n],
+            a: vec![0.0; n],
+            inputs,
+            rates: Inputs::default(),
+            mode,
+            steps: Vec::new(),
+        };
         let backup = state.clone();
         let mut it = Self {
             sys,
-            backup,
             method,
             w: method.weights(),
             max_step,
@@ -187,15 +176,17 @@ impl Integrator {
             clock: 0,
             factorisations: 0,
             state,
-            f_now: vec![0.0; n],
+            backup,
             rhs: vec![0.0; n],
             tmp: vec![0.0; n],
+            v_new: vec![0.0; n],
+            a_new: vec![0.0; n],
         };
         it.set_motion(&vec![0.0; n], &vec![0.0; n])?;
         Ok(it)
     }
 
-    pub fn system(&self) -> &Arc<LinearRing> {
+    pub fn system(&self) -> &Arc<S> {
         &self.sys
     }
 
@@ -225,8 +216,7 @@ impl Integrator {
         Ok(())
     }
 
-    /// Sets displacement and velocity of the perturbation and the consistent acceleration
-    /// M a = f - (C + D) v - K u.
+    /// Sets displacement and velocity and the consistent acceleration M a = f - C v - K u.
     pub fn set_motion(&mut self, u: &[f64], v: &[f64]) -> Result<()> {
         let n = self.sys.dim();
         if u.len() != n || v.len() != n {
@@ -238,20 +228,19 @@ impl Integrator {
         let s = &mut self.state;
         s.u.copy_from_slice(u);
         s.v.copy_from_slice(v);
-        self.sys.forcing(&s.inputs, s.hub_velocity, &mut self.f_now);
-        self.tmp.copy_from_slice(&self.f_now);
-        self.sys.c_blocks.mul_add_vec(-1.0, v, &mut self.tmp);
-        self.sys.k_blocks.mul_add_vec(-1.0, u, &mut self.tmp);
-        for ((a, t), m) in s.a.iter_mut().zip(&self.tmp).zip(&self.sys.m_diag) {
+        self.tmp.iter_mut().for_each(|x| *x = 0.0);
+        self.sys.forcing_add(s.mode, 1.0, &s.inputs, &s.rates, &mut self.tmp);
+        self.sys.damping_mul_add(s.mode, -1.0, v, &mut self.tmp);
+        self.sys.stiffness_mul_add(s.mode, -1.0, u, &mut self.tmp);
+        for ((a, t), m) in s.a.iter_mut().zip(&self.tmp).zip(self.sys.mass()) {
             *a = t / m;
         }
         Ok(())
     }
 
     /// Outputs at the current state.
-    pub fn outputs(&self) -> Outputs {
-        let s = &self.state;
-        self.sys.outputs(&s.u, &s.v, &s.inputs, s.hub_velocity)
+    pub fn outputs(&self) -> S::Outputs {
+        self.sys.outputs(&self.state)
     }
 
     /// Advances by `h` seconds to the new `inputs`.
@@ -260,8 +249,8 @@ impl Integrator {
     /// linearly across h, from the value in effect at the start (the previous value) to the new
     /// one, which is reached at the end of the interval: the forcing stays continuous (a jump
     /// would ring the undamped stiff modes), and an input that is linear over the interval is
-    /// followed exactly. The wheel-centre velocity seen by the betaK sidewall dampers is the
-    /// slope of that interpolation. On error the state is left unchanged.
+    /// followed exactly. Input rates (for dampers driven by a moving wheel centre or road) are
+    /// the slopes of that interpolation. On error the state is left unchanged.
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<()> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Error::Invalid(format!("step h = {h} s must be finite and > 0")));
@@ -274,21 +263,24 @@ impl Integrator {
         let steps = steps as usize;
         let dt = h / steps as f64;
         let start = self.state.inputs;
-        let saved_velocity = self.state.hub_velocity;
-        // A failed first step leaves the state untouched; later ones roll back to this copy.
+        let saved_rates = self.state.rates;
+        // A failed first step leaves the motion untouched; later ones roll back to this copy.
         if steps > 1 {
             self.backup.clone_from(&self.state);
+        } else {
+            self.backup.steps.clone_from(&self.state.steps);
         }
-        let hub_velocity = [(inputs.hub_x - start.hub_x) / h, (inputs.hub_z - start.hub_z) / h];
-        self.state.hub_velocity = hub_velocity;
+        self.state.rates = Inputs::rate(&start, inputs, h);
         let t0 = self.state.time;
         for j in 1..=steps {
             let next = if j == steps { *inputs } else { Inputs::lerp(&start, inputs, j as f64 / steps as f64) };
             if let Err(e) = self.step(dt, &next) {
                 if j > 1 {
                     self.state.clone_from(&self.backup);
+                } else {
+                    self.state.steps.clone_from(&self.backup.steps);
                 }
-                self.state.hub_velocity = saved_velocity;
+                self.state.rates = saved_rates;
                 return Err(e);
             }
         }
@@ -296,69 +288,100 @@ impl Integrator {
         Ok(())
     }
 
-    /// One step of size dt to the inputs `next` (hub velocity as set in the state).
+    /// One step of size dt to the inputs `next` (rates as set in the state). A step that ends in
+    /// another configuration (a contact opening or closing) is redone once in that configuration.
     fn step(&mut self, dt: f64, next: &Inputs) -> Result<()> {
-        let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
-        let slot = self.factor_for(dt)?;
-        let dt = self.cache[slot].dt;
-        let (c0, c1, c2, c3) = (1.0 / (beta * dt * dt), gamma / (beta * dt), 1.0 / (beta * dt), 0.5 / beta - 1.0);
-        let (c4, c5) = (gamma / beta - 1.0, dt * (0.5 * gamma / beta - 1.0));
-        let sys = &self.sys;
-        let s = &mut self.state;
-        // Right-hand side of the balance at t_{n+1-alpha} (alpha_m = alpha_f = 0: Newmark), with
-        // the forcing f_{n+1} of `LinearRing::forcing` fused into the same pass.
-        let bk = sys.rayleigh.beta_k;
-        let (dx, dz) = (next.hub_x + bk * s.hub_velocity[0], next.hub_z + bk * s.hub_velocity[1]);
-        let (wf, wm) = (1.0 - alpha_f, 1.0 - alpha_m);
-        let n = s.u.len();
-        let (hx, hz, m) = (&sys.hub_unit[0][..n], &sys.hub_unit[1][..n], &sys.m_diag[..n]);
-        let (u, v, a) = (&s.u[..n], &s.v[..n], &s.a[..n]);
-        let (rhs, tmp) = (&mut self.rhs[..n], &mut self.tmp[..n]);
-        for i in 0..n {
-            let f = dx * hx[i] + dz * hz[i];
-            rhs[i] = wf * f + m[i] * (wm * (c0 * u[i] + c2 * v[i] + c3 * a[i]) - alpha_m * a[i]);
-            tmp[i] = wf * (c1 * u[i] + c4 * v[i] + c5 * a[i]) - alpha_f * v[i];
-        }
-        for k in 0..2 {
-            self.rhs[k] += wf * (next.base_fx * sys.base_unit[0][k] + next.base_fz * sys.base_unit[1][k]);
-        }
-        sys.c_blocks.mul_add_vec(1.0, &self.tmp, &mut self.rhs);
-        if alpha_f != 0.0 {
-            sys.forcing(&s.inputs, s.hub_velocity, &mut self.f_now);
-            for (r, f) in self.rhs.iter_mut().zip(&self.f_now) {
-                *r += alpha_f * f;
+        let dt = self.canonical_step(dt);
+        let mut mode = self.state.mode;
+        for attempt in 0..2 {
+            self.trial(dt, next, mode)?;
+            self.sys.check_state(&self.rhs, next)?;
+            let s = &self.state;
+            let wanted = self.sys.mode_for(mode, &self.rhs, &self.v_new, next, &s.rates);
+            if wanted == mode || attempt == 1 {
+                break;
             }
-            sys.k_blocks.mul_add_vec(-alpha_f, &s.u, &mut self.rhs);
+            mode = wanted;
         }
-        self.cache[slot].factor.solve_in_place(&mut self.rhs)?;
-        // Newmark updates of a and v from the new displacement; the new state is written only
-        // if it is finite.
-        if !self.rhs.iter().all(|x| x.is_finite()) {
-            return Err(Error::Linalg("time step produced a non-finite state".into()));
-        }
-        let (u, v, a, rhs) = (&mut s.u[..n], &mut s.v[..n], &mut s.a[..n], &self.rhs[..n]);
-        for i in 0..n {
-            let u_new = rhs[i];
-            let a_new = c0 * (u_new - u[i]) - c2 * v[i] - c3 * a[i];
-            v[i] += dt * ((1.0 - gamma) * a[i] + gamma * a_new);
-            a[i] = a_new;
-            u[i] = u_new;
-        }
+        // Accept: the trial state becomes the state.
+        let s = &mut self.state;
+        s.u.copy_from_slice(&self.rhs);
+        std::mem::swap(&mut s.v, &mut self.v_new);
+        std::mem::swap(&mut s.a, &mut self.a_new);
         s.inputs = *next;
+        s.mode = mode;
         s.time += dt;
         Ok(())
     }
 
-    /// Index of the cached factorisation for dt, computing it if needed.
-    fn factor_for(&mut self, dt: f64) -> Result<usize> {
+    /// Computes the state after a step of dt in configuration `mode` into (rhs, v_new, a_new)
+    /// without touching the current state.
+    fn trial(&mut self, dt: f64, next: &Inputs, mode: u8) -> Result<()> {
+        let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
+        let slot = self.factor_for(dt, mode)?;
+        let (c0, c1, c2, c3) = (1.0 / (beta * dt * dt), gamma / (beta * dt), 1.0 / (beta * dt), 0.5 / beta - 1.0);
+        let (c4, c5) = (gamma / beta - 1.0, dt * (0.5 * gamma / beta - 1.0));
+        let (wf, wm) = (1.0 - alpha_f, 1.0 - alpha_m);
+        let sys = &self.sys;
+        let s = &self.state;
+        let n = s.u.len();
+        // Right-hand side of the balance at t_{n+1-alpha} (alpha_m = alpha_f = 0: Newmark).
+        let (m, u, v, a) = (&sys.mass()[..n], &s.u[..n], &s.v[..n], &s.a[..n]);
+        let (rhs, tmp) = (&mut self.rhs[..n], &mut self.tmp[..n]);
+        for i in 0..n {
+            rhs[i] = m[i] * (wm * (c0 * u[i] + c2 * v[i] + c3 * a[i]) - alpha_m * a[i]);
+            tmp[i] = wf * (c1 * u[i] + c4 * v[i] + c5 * a[i]) - alpha_f * v[i];
+        }
+        sys.forcing_add(mode, wf, next, &s.rates, rhs);
+        sys.damping_mul_add(mode, 1.0, tmp, rhs);
+        if alpha_f != 0.0 {
+            sys.forcing_add(mode, alpha_f, &s.inputs, &s.rates, rhs);
+            sys.stiffness_mul_add(mode, -alpha_f, u, rhs);
+        }
+        self.cache[slot].factor.solve_in_place(rhs)?;
+        if !rhs.iter().all(|x| x.is_finite()) {
+            return Err(Error::Linalg("time step produced a non-finite state".into()));
+        }
+        // Newmark updates of a and v from the new displacement.
+        let (v_new, a_new) = (&mut self.v_new[..n], &mut self.a_new[..n]);
+        for i in 0..n {
+            let an = c0 * (rhs[i] - u[i]) - c2 * v[i] - c3 * a[i];
+            v_new[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an);
+            a_new[i] = an;
+        }
+        Ok(())
+    }
+
+    /// The canonical step size for a requested dt (see [`IntegratorState::steps`]).
+    fn canonical_step(&mut self, dt: f64) -> f64 {
+        let steps = &mut self.state.steps;
+        let dt = match steps.iter().position(|&d| (d - dt).abs() <= DT_MATCH * dt) {
+            Some(k) => steps.remove(k),
+            None => dt,
+        };
+        steps.insert(0, dt);
+        steps.truncate(CACHE_SIZE);
+        dt
+    }
+
+    /// Index of the cached factorisation for (dt, mode), computing it if needed. `dt` is
+    /// canonical: the cache is keyed by exact values.
+    fn factor_for(&mut self, dt: f64, mode: u8) -> Result<usize> {
         self.clock += 1;
-        if let Some(k) = self.cache.iter().position(|e| (e.dt - dt).abs() <= DT_MATCH * dt) {
+        if let Some(k) = self.cache.iter().position(|e| e.mode == mode && e.dt == dt) {
             self.cache[k].last_used = self.clock;
             return Ok(k);
         }
-        let factor = self.factorise(dt)?;
+        let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
+        // The effective matrix (1 - alpha_m) c0 M + (1 - alpha_f) c1 C + (1 - alpha_f) K.
+        let factor = self.sys.factorise(
+            mode,
+            (1.0 - alpha_m) / (beta * dt * dt),
+            (1.0 - alpha_f) * gamma / (beta * dt),
+            1.0 - alpha_f,
+        )?;
         self.factorisations += 1;
-        let entry = CacheEntry { dt, factor, last_used: self.clock };
+        let entry = CacheEntry { dt, mode, factor, last_used: self.clock };
         if self.cache.len() < CACHE_SIZE {
             self.cache.push(entry);
             Ok(self.cache.len() - 1)
@@ -369,24 +392,10 @@ impl Integrator {
         }
     }
 
-    /// The effective matrix (1 - alpha_m) c0 M + (1 - alpha_f) c1 (C + D) + (1 - alpha_f) K.
-    pub fn effective_matrix(&self, dt: f64) -> CscMat<f64> {
+    /// The weights (a, b, c) of the effective matrix a M + b C + c K for step dt.
+    pub fn effective_weights(&self, dt: f64) -> (f64, f64, f64) {
         let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
-        let m = &self.sys.matrices;
-        CscMat::linear_combination(&[
-            ((1.0 - alpha_m) / (beta * dt * dt), &m.M),
-            ((1.0 - alpha_f) * gamma / (beta * dt), &self.sys.c_damped),
-            (1.0 - alpha_f, &m.K),
-        ])
-    }
-
-    fn factorise(&self, dt: f64) -> Result<Factor> {
-        let keff = self.effective_matrix(dt);
-        let ring = &self.sys.matrices.ring;
-        match BlockCyclicLu::factor(&BlockCyclicMat::from_csc(ring.layout(), &keff)) {
-            Ok(lu) => Ok(Factor::Block(lu)),
-            Err(_) => Ok(Factor::General(Box::new(SparseLu::with_symbolic(ring.symbolic().clone(), &keff)?))),
-        }
+        ((1.0 - alpha_m) / (beta * dt * dt), (1.0 - alpha_f) * gamma / (beta * dt), 1.0 - alpha_f)
     }
 
     /// Number of cached factorisations (for tests and diagnostics).
@@ -397,10 +406,5 @@ impl Integrator {
     /// Number of numeric factorisations computed so far.
     pub fn factorisations(&self) -> usize {
         self.factorisations
-    }
-
-    /// Whether the factorisation for `dt` (if cached) is the block-cyclic fast path.
-    pub fn uses_block_lu(&self, dt: f64) -> Option<bool> {
-        self.cache.iter().find(|e| (e.dt - dt).abs() <= DT_MATCH * dt).map(|e| matches!(e.factor, Factor::Block(_)))
     }
 }

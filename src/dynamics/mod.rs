@@ -1,5 +1,5 @@
-//! Time integration of the linearised rotating ring about its stationary state (81), (85):
-//! M a + (C + D) v + K u = f(t), with D = alphaM M + betaK K (Rayleigh damping).
+//! Time integration of linear second-order systems M a + C v + K u = f(t): the linearised
+//! rotating ring about its stationary state (81), (85), the quarter car, and the two coupled.
 //!
 //! - [`Method::Newmark`] with beta = 1/4, gamma = 1/2 by default (average acceleration: the
 //!   trapezoidal rule, unconditionally stable, no numerical damping, energy-conserving for
@@ -7,14 +7,127 @@
 //! - [`Method::GeneralizedAlpha`] (Chung and Hulbert 1993) with spectral radius rho_inf in
 //!   [0, 1], which damps the grid-scale modes (tens of kHz) while staying second order.
 //!
-//! The effective matrix is factorised once per step size and kept in a small cache, so a master
-//! alternating a few step sizes does not refactor. A request to advance by H is split into
-//! ceil(H / maxStep) equal steps; the inputs are interpolated linearly across H from their
-//! previous value to the new one (see [`Integrator::advance`]).
+//! The effective matrix is factorised once per step size (and configuration, e.g. a contact
+//! open or closed) and kept in a small cache, so a master alternating a few step sizes does not
+//! refactor. A request to advance by H is split into ceil(H / maxStep) equal steps; the inputs
+//! are interpolated linearly across H from their previous value to the new one (see
+//! [`Integrator::advance`]).
 
 pub mod block;
+mod coupled;
 mod integrator;
-mod system;
+mod quarter_car;
+mod ring;
 
+use std::sync::Arc;
+
+pub use coupled::{CoupledOutputs, RingQuarterCar};
+// (`LinearSystem` and `Solve` are defined below.)
 pub use integrator::{Integrator, IntegratorState, Method};
-pub use system::{Inputs, LinearRing, Outputs, Rayleigh};
+pub use quarter_car::{QuarterCar, QuarterCarOutputs, QuarterCarParams};
+pub use ring::{Contact, LinearRing, Outputs, Rayleigh};
+
+use crate::error::{Error, Result};
+
+/// The signals driving the systems of this module (vehicle frame: x forward, z up). Each system
+/// uses the ones that concern it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Inputs {
+    /// Dynamic contact force on the ring's base node, N.
+    pub base_fx: f64,
+    pub base_fz: f64,
+    /// Wheel-centre displacement from its stationary position, m.
+    pub hub_x: f64,
+    pub hub_z: f64,
+    /// Road height under the contact point relative to its stationary level, m.
+    pub road_z: f64,
+    /// Vertical force of the tyre on the wheel centre (total), N: the quarter car's input.
+    pub hub_force_z: f64,
+}
+
+impl Inputs {
+    /// The inputs as an array (fixed order: base_fx, base_fz, hub_x, hub_z, road_z, hub_force_z).
+    pub fn to_array(&self) -> [f64; 6] {
+        [self.base_fx, self.base_fz, self.hub_x, self.hub_z, self.road_z, self.hub_force_z]
+    }
+
+    pub fn from_array(a: [f64; 6]) -> Self {
+        Inputs { base_fx: a[0], base_fz: a[1], hub_x: a[2], hub_z: a[3], road_z: a[4], hub_force_z: a[5] }
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        let names = ["baseFx", "baseFz", "hubX", "hubZ", "roadZ", "hubFz"];
+        for (name, v) in names.iter().zip(self.to_array()) {
+            if !v.is_finite() {
+                return Err(Error::Invalid(format!("input `{name}` = {v} is not finite")));
+            }
+        }
+        Ok(())
+    }
+
+    /// (1 - s) a + s b.
+    pub fn lerp(a: &Inputs, b: &Inputs, s: f64) -> Inputs {
+        let (x, y) = (a.to_array(), b.to_array());
+        Inputs::from_array(std::array::from_fn(|k| x[k] + s * (y[k] - x[k])))
+    }
+
+    /// (b - a) / h: the rates of the linear interpolation over an interval h.
+    pub fn rate(a: &Inputs, b: &Inputs, h: f64) -> Inputs {
+        let (x, y) = (a.to_array(), b.to_array());
+        Inputs::from_array(std::array::from_fn(|k| (y[k] - x[k]) / h))
+    }
+}
+
+/// A factorised matrix.
+pub trait Solve: Send + Sync {
+    /// Solves A x = b in place.
+    fn solve_in_place(&self, x: &mut [f64]) -> Result<()>;
+}
+
+impl Solve for block::BlockCyclicLu {
+    fn solve_in_place(&self, x: &mut [f64]) -> Result<()> {
+        block::BlockCyclicLu::solve_in_place(self, x);
+        Ok(())
+    }
+}
+
+/// faer's general sparse LU; its solve needs scratch memory, hence the lock (uncontended).
+impl Solve for std::sync::Mutex<crate::sparse::SparseLu<f64>> {
+    fn solve_in_place(&self, x: &mut [f64]) -> Result<()> {
+        self.lock().unwrap_or_else(|e| e.into_inner()).solve_in_place(x)
+    }
+}
+
+/// A linear second-order system M a + C v + K u = f(inputs) with a lumped (diagonal) mass
+/// matrix and a few discrete configurations ("modes", e.g. a contact closed or open) that may
+/// change C, K and f.
+pub trait LinearSystem: Send + Sync + 'static {
+    type Outputs;
+
+    fn dim(&self) -> usize;
+    /// The diagonal of M.
+    fn mass(&self) -> &[f64];
+    /// y += s C x in configuration `mode`.
+    fn damping_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]);
+    /// y += s K x in configuration `mode`.
+    fn stiffness_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]);
+    /// y += s f for the inputs and their rates (per second) in configuration `mode`.
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]);
+    /// A factorisation of a M + b C + c K in configuration `mode`.
+    fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>>;
+    /// The configuration at rest in the reference state with these inputs.
+    fn initial_mode(&self, _inputs: &Inputs) -> u8 {
+        0
+    }
+    /// The configuration a trial state (u, v) at the end of a step calls for.
+    fn mode_for(&self, mode: u8, _u: &[f64], _v: &[f64], _inputs: &Inputs, _rates: &Inputs) -> u8 {
+        mode
+    }
+    /// Outputs for a state.
+    fn outputs(&self, state: &IntegratorState) -> Self::Outputs;
+    /// Rejects a trial state outside the model's range (the step then fails and the state is
+    /// left unchanged).
+    fn check_state(&self, _u: &[f64], _inputs: &Inputs) -> Result<()> {
+        Ok(())
+    }
+}

@@ -3,8 +3,9 @@
 
 use std::sync::Arc;
 
+use fmi2_cs::bytes::{ByteReader, ByteWriter};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
-use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, Method, Rayleigh};
+use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
 use crate::variables::{DESCRIPTION, boolean as b, integer as i, real as r};
@@ -77,6 +78,7 @@ fn inputs(v: &Store) -> Inputs {
         base_fz: v.real(r::BASE_FZ),
         hub_x: v.real(r::HUB_X),
         hub_z: v.real(r::HUB_Z),
+        ..Inputs::default()
     }
 }
 
@@ -148,7 +150,9 @@ pub struct RingTire {
     /// Initialization Mode, kept afterwards).
     prepared: Option<(u64, Arc<Prepared>)>,
     /// The integrator, after fmi2ExitInitializationMode.
-    integrator: Option<Integrator>,
+    integrator: Option<Integrator<LinearRing>>,
+    /// Whether the vibration amplitude warning has been given (reset when it falls back).
+    warned_amplitude: bool,
 }
 
 impl RingTire {
@@ -177,13 +181,21 @@ impl RingTire {
         v.set_real(r::ENERGY, out.energy);
     }
 
-    fn start_integrator(&mut self, p: &Arc<Prepared>, v: &Store, time: f64) -> Result<Integrator, ModelError> {
+    fn start_integrator(
+        &mut self,
+        p: &Arc<Prepared>,
+        v: &Store,
+        time: f64,
+    ) -> Result<Integrator<LinearRing>, ModelError> {
         Integrator::new(p.sys.clone(), p.method, p.max_step, inputs(v), time).map_err(error)
     }
 }
 
 /// Version of the model's FMU-state payload.
-const PAYLOAD_VERSION: u32 = 1;
+const PAYLOAD_VERSION: u32 = 2;
+
+/// The vibration amplitude (as a fraction of R) above which a warning is logged.
+const AMPLITUDE_WARNING: f64 = 0.05;
 
 impl Model for RingTire {
     const STATE_VERSION: u32 = PAYLOAD_VERSION;
@@ -233,75 +245,84 @@ impl Model for RingTire {
             ctx.log(
                 "logStep",
                 Status::Ok,
-                &format!("new step size {:.6e} s ({steps} sub-steps of the {h:.6e} s communication step): effective matrix factorised", h / steps),
+                &format!(
+                    "new step size {:.6e} s ({steps} sub-steps of the {h:.6e} s communication step): effective matrix factorised",
+                    h / steps
+                ),
             );
+        }
+        // The dynamics are linearised about the stationary state: say so once when the
+        // vibration leaves the small-amplitude range.
+        let st = it.state();
+        let sys = it.system();
+        let (amplitude, node) = sys.deformation(&st.u, &st.inputs, false);
+        let range = AMPLITUDE_WARNING * sys.matrices.ring.params().R;
+        if amplitude > range && !self.warned_amplitude {
+            self.warned_amplitude = true;
+            ctx.log(
+                "logStatusWarning",
+                Status::Warning,
+                &format!(
+                    "vibration amplitude {amplitude:.3e} m at node {node} exceeds {AMPLITUDE_WARNING} R = {range:.3e} m: \
+                     the linearised dynamics lose accuracy"
+                ),
+            );
+        } else if amplitude <= 0.5 * range {
+            self.warned_amplitude = false;
         }
         self.publish_outputs(v);
         Ok(())
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
+        let mut w = ByteWriter::new(out);
         let Some(it) = &self.integrator else {
-            out.push(0);
+            w.u8(0);
             return;
         };
-        out.push(1);
         let s = it.state();
-        let put = |out: &mut Vec<u8>, x: f64| out.extend_from_slice(&x.to_le_bytes());
-        put(out, s.time);
-        for x in
-            [s.inputs.base_fx, s.inputs.base_fz, s.inputs.hub_x, s.inputs.hub_z, s.hub_velocity[0], s.hub_velocity[1]]
-        {
-            put(out, x);
+        w.u8(1).f64(s.time);
+        for x in s.inputs.to_array().into_iter().chain(s.rates.to_array()) {
+            w.f64(x);
         }
-        // The unknown count, stored as the bit pattern of an f64 word.
-        out.extend_from_slice(&(s.u.len() as u64).to_le_bytes());
-        for vec in [&s.u, &s.v, &s.a] {
-            for &x in vec.iter() {
-                put(out, x);
-            }
-        }
+        w.u8(s.mode).f64s(&s.steps).f64s(&s.u).f64s(&s.v).f64s(&s.a);
     }
 
     fn restore_state(v: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError> {
-        let bad = |what: &str| ModelError::error(format!("RingTire state payload: {what}"));
-        let (&flag, rest) = bytes.split_first().ok_or_else(|| bad("empty"))?;
+        let bad = |what: String| ModelError::error(format!("RingTire state payload: {what}"));
+        let mut r = ByteReader::new(bytes);
         let mut model = RingTire::default();
-        match flag {
-            0 if rest.is_empty() => return Ok(model),
-            0 => return Err(bad("trailing bytes after an uninitialised state")),
+        match r.u8("flag").map_err(bad)? {
+            0 => {
+                r.finish().map_err(bad)?;
+                return Ok(model);
+            }
             1 => {}
-            f => return Err(bad(&format!("unknown flag {f}"))),
+            f => return Err(bad(format!("unknown flag {f}"))),
         }
-        if rest.len() % 8 != 0 {
-            return Err(bad("length is not a whole number of 8-byte words"));
+        let time = r.f64("time").map_err(bad)?;
+        let mut signals = [0.0; 12];
+        for x in signals.iter_mut() {
+            *x = r.f64("inputs").map_err(bad)?;
         }
-        let mut words = rest.chunks_exact(8).map(|w| f64::from_le_bytes(w.try_into().expect("8 bytes")));
-        let mut take = |what: &str| words.next().ok_or_else(|| bad(&format!("truncated before {what}")));
-        let time = take("time")?;
-        let mut fields = [0.0; 6];
-        for f in fields.iter_mut() {
-            *f = take("inputs")?;
-        }
-        let n_saved = take("size")?.to_bits();
+        let mode = r.u8("mode").map_err(bad)?;
+        let steps = r.f64s("step sizes", None, 64).map_err(bad)?;
         let p = model.prepare(v, ctx)?;
         let n = p.sys.dim();
-        if n_saved != n as u64 {
-            return Err(bad(&format!("{n_saved} unknowns saved, {n} expected for these parameters")));
-        }
-        let mut read_vec = |what: &str| (0..n).map(|_| take(what)).collect::<Result<Vec<f64>, _>>();
-        let (u, vel, a) = (read_vec("u")?, read_vec("v")?, read_vec("a")?);
-        if rest.len() != 8 * (8 + 3 * n) {
-            return Err(bad("trailing bytes"));
-        }
+        let u = r.f64s("u", Some(n), n).map_err(bad)?;
+        let vel = r.f64s("v", Some(n), n).map_err(bad)?;
+        let a = r.f64s("a", Some(n), n).map_err(bad)?;
+        r.finish().map_err(bad)?;
         let mut it = model.start_integrator(&p, v, time)?;
         it.restore(&IntegratorState {
             time,
             u,
             v: vel,
             a,
-            inputs: Inputs { base_fx: fields[0], base_fz: fields[1], hub_x: fields[2], hub_z: fields[3] },
-            hub_velocity: [fields[4], fields[5]],
+            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
+            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
+            mode,
+            steps,
         })
         .map_err(error)?;
         model.integrator = Some(it);

@@ -1,0 +1,238 @@
+//! The monolithic reference for co-simulation: the linearised ring (with its road contact) and
+//! the quarter car integrated as one system, the wheel-centre coupling exact at every step.
+//!
+//! Unknowns: the ring's nodal (u, w, alpha), then zs (body) and zu (wheel centre). The ring rows
+//! are multiplied by R dtheta (forces per node instead of per unit length), which makes the
+//! sidewall coupling symmetric: the spring ends moved by zu load the ring with g_z zu and the
+//! ring loads the wheel centre with g_z . u, g_z the hub-force row of (87).
+
+use std::sync::{Arc, Mutex};
+
+use faer::c64;
+use faer::sparse::linalg::lu::SymbolicLu;
+
+use crate::arnoldi::largest_eigenpairs;
+use crate::dynamics::ring::{CLOSED, OPEN};
+use crate::dynamics::{Inputs, IntegratorState, LinearRing, LinearSystem, QuarterCarParams, Solve};
+use crate::error::{Error, Result};
+use crate::ring::frame;
+use crate::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
+
+/// Outputs of the coupled system.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoupledOutputs {
+    /// Total vertical force of the ring on the wheel centre, N.
+    pub hub_fz: f64,
+    /// Wheel-centre and body displacement from static equilibrium (up), m.
+    pub hub_z: f64,
+    pub body_z: f64,
+    /// Body acceleration, m/s^2.
+    pub body_acc: f64,
+    /// Road contact force (>= 0), N.
+    pub contact_force: f64,
+}
+
+/// Ring (with road contact) plus quarter car.
+pub struct RingQuarterCar {
+    ring: Arc<LinearRing>,
+    qc: QuarterCarParams,
+    /// R dtheta.
+    rh: f64,
+    n_ring: usize,
+    mass: Vec<f64>,
+    c: CscMat<f64>,
+    k: CscMat<f64>,
+    symbolic: Arc<SymbolicLu<usize>>,
+    /// Force on the wheel centre at rest that the quarter car's weight does not balance (zero
+    /// when load = (ms + mu) g), N.
+    imbalance: f64,
+}
+
+impl RingQuarterCar {
+    /// Couples a ring standing on a road (it must have a road contact) with a quarter car.
+    pub fn new(ring: Arc<LinearRing>, qc: QuarterCarParams) -> Result<Self> {
+        qc.validate()?;
+        if ring.contact.is_none() {
+            return Err(Error::Invalid("the coupled reference needs a ring with a road contact".into()));
+        }
+        let n = ring.m_diag.len();
+        let (zs, zu) = (n, n + 1);
+        let rh = ring.r_dtheta;
+        let bk = ring.rayleigh.beta_k;
+        let (hub_z, g_z, s_zz) = (&ring.hub_unit[1], &ring.g[1], ring.s_hub[1][1]);
+        let rp = &ring.matrices.K.pattern;
+        let mut entries: Vec<(usize, usize)> = Vec::with_capacity(rp.nnz() + 4 * n + 4);
+        for j in 0..n {
+            for p in rp.col_ptr()[j]..rp.col_ptr()[j + 1] {
+                entries.push((rp.row_idx()[p], j));
+            }
+        }
+        for i in 0..n {
+            if hub_z[i] != 0.0 || g_z[i] != 0.0 {
+                entries.push((i, zu));
+                entries.push((zu, i));
+            }
+        }
+        entries.extend([(zs, zs), (zs, zu), (zu, zs), (zu, zu)]);
+        let pattern = Arc::new(Pattern::from_entries(n + 2, &entries));
+        let mut c = CscMat::zeros(pattern.clone());
+        let mut k = CscMat::zeros(pattern.clone());
+        for j in 0..n {
+            for p in rp.col_ptr()[j]..rp.col_ptr()[j + 1] {
+                let i = rp.row_idx()[p];
+                c.add(i, j, rh * ring.c_damped.values[p]);
+                k.add(i, j, rh * ring.matrices.K.values[p]);
+            }
+        }
+        for i in 0..n {
+            if hub_z[i] != 0.0 || g_z[i] != 0.0 {
+                // Spring ends moved by zu (ring rows) and the ring's force on the wheel centre.
+                k.add(i, zu, -rh * hub_z[i]);
+                c.add(i, zu, -bk * rh * hub_z[i]);
+                k.add(zu, i, -g_z[i]);
+                c.add(zu, i, -bk * g_z[i]);
+            }
+        }
+        let (ks, cs) = (qc.ks, qc.cs);
+        for (m, s, extra) in [(&mut k, ks, s_zz), (&mut c, cs, bk * s_zz)] {
+            m.add(zs, zs, s);
+            m.add(zs, zu, -s);
+            m.add(zu, zs, -s);
+            m.add(zu, zu, s + extra);
+        }
+        let mut mass: Vec<f64> = ring.m_diag.iter().map(|m| rh * m).collect();
+        mass.extend([qc.ms, qc.mu]);
+        let symbolic = symbolic_lu(&pattern)?;
+        let imbalance = ring.hub_static[1] - qc.static_hub_force();
+        Ok(Self { ring, qc, rh, n_ring: n, mass, c, k, symbolic, imbalance })
+    }
+
+    pub fn ring(&self) -> &Arc<LinearRing> {
+        &self.ring
+    }
+
+    pub fn quarter_car(&self) -> &QuarterCarParams {
+        &self.qc
+    }
+
+    /// Contact spring and damper (nodal) in configuration `mode`.
+    fn contact_terms(&self, mode: u8) -> (f64, f64) {
+        match (self.ring.contact, mode) {
+            (Some(c), CLOSED) => (c.stiffness, c.damping),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    fn base_up(u: &[f64]) -> f64 {
+        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
+        u[0] * er[1] + u[1] * et[1]
+    }
+
+    fn contact_force_unclipped(&self, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
+        let c = self.ring.contact.expect("coupled system has a contact");
+        let d = inputs.road_z - Self::base_up(u);
+        let d_rate = rates.road_z - Self::base_up(v);
+        self.ring.load + c.stiffness * d + c.damping * d_rate
+    }
+
+    /// The `count` lowest eigenvalues lambda (Im > 0, rad/s) with the contact closed, by
+    /// shift-invert Arnoldi: the wheel-hop and body modes are the lowest.
+    pub fn eigenvalues(&self, count: usize) -> Result<Vec<c64>> {
+        let n = self.mass.len();
+        let omega_ref = 2.0 * std::f64::consts::PI * 10.0;
+        let mut kc = self.k.clone();
+        let (kcon, _) = self.contact_terms(CLOSED);
+        kc.add(0, 0, kcon);
+        let mut cc = self.c.clone();
+        cc.add(0, 0, self.contact_terms(CLOSED).1);
+        let mut lu = SparseLu::with_symbolic(self.symbolic.clone(), &kc)?;
+        let mass = &self.mass;
+        let apply = |x: &[f64], y: &mut [f64]| -> Result<()> {
+            let (x1, x2) = x.split_at(n);
+            let (y1, y2) = y.split_at_mut(n);
+            for ((yi, xi), m) in y1.iter_mut().zip(x2).zip(mass) {
+                *yi = -omega_ref * omega_ref * m * xi;
+            }
+            cc.mul_add_vec(-omega_ref, x1, y1);
+            lu.solve_in_place(y1)?;
+            y2.copy_from_slice(x1);
+            Ok(())
+        };
+        let pairs = largest_eigenpairs(2 * n, 2 * count + 4, 1e-12, apply)?;
+        let mut lambdas: Vec<c64> =
+            pairs.iter().map(|(mu, _)| c64::new(omega_ref, 0.0) / *mu).filter(|l| l.im > 0.0).collect();
+        lambdas.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        lambdas.truncate(count);
+        Ok(lambdas)
+    }
+}
+
+impl LinearSystem for RingQuarterCar {
+    type Outputs = CoupledOutputs;
+
+    fn dim(&self) -> usize {
+        self.mass.len()
+    }
+
+    fn mass(&self) -> &[f64] {
+        &self.mass
+    }
+
+    fn damping_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.c.mul_add_vec(s, x, y);
+        y[0] += s * self.contact_terms(mode).1 * x[0];
+    }
+
+    fn stiffness_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.k.mul_add_vec(s, x, y);
+        y[0] += s * self.contact_terms(mode).0 * x[0];
+    }
+
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]) {
+        let ring = &self.ring;
+        let c = ring.contact.expect("coupled system has a contact");
+        let up = ring.base_unit[1];
+        let f_up = inputs.base_fz
+            + if mode == CLOSED { c.stiffness * inputs.road_z + c.damping * rates.road_z } else { -ring.load };
+        for k in 0..2 {
+            y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * ring.base_unit[0][k]);
+        }
+        y[self.n_ring + 1] += s * self.imbalance;
+    }
+
+    fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
+        let mut keff = CscMat::linear_combination(&[(b, &self.c), (c, &self.k)]);
+        for (i, m) in self.mass.iter().enumerate() {
+            keff.add(i, i, a * m);
+        }
+        let (kc, cc) = self.contact_terms(mode);
+        keff.add(0, 0, c * kc + b * cc);
+        Ok(Arc::new(Mutex::new(SparseLu::with_symbolic(self.symbolic.clone(), &keff)?)))
+    }
+
+    fn initial_mode(&self, inputs: &Inputs) -> u8 {
+        let c = self.ring.contact.expect("coupled system has a contact");
+        if self.ring.load + c.stiffness * inputs.road_z > 0.0 { CLOSED } else { OPEN }
+    }
+
+    fn mode_for(&self, _mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
+        if self.contact_force_unclipped(u, v, inputs, rates) > 0.0 { CLOSED } else { OPEN }
+    }
+
+    fn outputs(&self, st: &IntegratorState) -> CoupledOutputs {
+        let ring = &self.ring;
+        let n = self.n_ring;
+        let (u, v) = (&st.u[..n], &st.v[..n]);
+        let (zu, vzu) = (st.u[n + 1], st.v[n + 1]);
+        let bk = ring.rayleigh.beta_k;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let hub_fz =
+            ring.hub_static[1] + dot(&ring.g[1], u) + bk * dot(&ring.g[1], v) - ring.s_hub[1][1] * (zu + bk * vzu);
+        let contact_force = if st.mode == CLOSED {
+            self.contact_force_unclipped(&st.u, &st.v, &st.inputs, &st.rates).max(0.0)
+        } else {
+            0.0
+        };
+        CoupledOutputs { hub_fz, hub_z: zu, body_z: st.u[n], body_acc: st.a[n], contact_force }
+    }
+}

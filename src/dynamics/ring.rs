@@ -1,0 +1,389 @@
+//! The linearised ring as a [`LinearSystem`]: matrices, damping, the maps from inputs (base
+//! force, wheel-centre displacement, road height) to forces and from the state to outputs, and
+//! an optional road contact at the base.
+#![allow(non_snake_case)]
+
+use std::sync::{Arc, Mutex};
+
+use crate::dynamics::block::{BlockCyclicLu, BlockCyclicMat};
+use crate::dynamics::{Inputs, IntegratorState, LinearSystem, Solve};
+use crate::error::{Error, Result};
+use crate::ring::frame;
+use crate::ring::matrices::Matrices;
+use crate::sparse::{CscMat, DOF, SparseLu};
+
+/// Rayleigh damping D = alphaM M + betaK K.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Rayleigh {
+    /// Mass-proportional coefficient alphaM, 1/s.
+    pub alpha_m: f64,
+    /// Stiffness-proportional coefficient betaK, s.
+    pub beta_k: f64,
+}
+
+impl Rayleigh {
+    pub fn validate(&self) -> Result<()> {
+        for (name, v, max) in [("alphaM", self.alpha_m, 1e6), ("betaK", self.beta_k, 1.0)] {
+            if !(v.is_finite() && (0.0..=max).contains(&v)) {
+                return Err(Error::Invalid(format!("`{name}` = {v} is outside the allowed range [0, {max:e}]")));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A unilateral road contact at the base node: a spring and a damper between the base and the
+/// road that carry the stationary load and cannot pull.
+///
+/// With d = roadZ - (vertical base displacement) the closure of the gap from its stationary
+/// value, the contact force is F = load + kContact d + cContact d' while F > 0 and zero
+/// otherwise (lift-off).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Contact stiffness kContact, N/m.
+    pub stiffness: f64,
+    /// Contact damping cContact, N s/m.
+    pub damping: f64,
+}
+
+impl Contact {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.stiffness.is_finite() && self.stiffness > 0.0 && self.stiffness <= 1e12) {
+            return Err(Error::Invalid(format!(
+                "`kContact` = {} N/m is outside the allowed range (0, 1e12]",
+                self.stiffness
+            )));
+        }
+        if !(self.damping.is_finite() && (0.0..=1e9).contains(&self.damping)) {
+            return Err(Error::Invalid(format!(
+                "`cContact` = {} N s/m is outside the allowed range [0, 1e9]",
+                self.damping
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Configurations of the ring: the contact spring is absent (prescribed base force, or lift-off)
+/// or present.
+pub(crate) const OPEN: u8 = 0;
+pub(crate) const CLOSED: u8 = 1;
+
+/// Outputs computed from the state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outputs {
+    /// Total force the ring exerts on the wheel centre (87): stationary plus dynamic part,
+    /// including the sidewall dampers of betaK, N.
+    pub hub_fx: f64,
+    pub hub_fz: f64,
+    /// Total radial and tangential displacement of the base node, m.
+    pub base_u: f64,
+    pub base_w: f64,
+    /// Mechanical energy of the perturbation, (v'Mv + u'Ku) / 2 times R dtheta, J.
+    pub energy: f64,
+    /// Road contact force (>= 0) with a road contact; the applied vertical base force
+    /// (load + baseFz) otherwise, N.
+    pub contact_force: f64,
+}
+
+/// M, C + D, K of the linearised ring with its input and output maps.
+#[derive(Clone, Debug)]
+pub struct LinearRing {
+    pub matrices: Matrices,
+    pub rayleigh: Rayleigh,
+    pub contact: Option<Contact>,
+    /// C + alphaM M + betaK K on the shared pattern.
+    pub(crate) c_damped: CscMat<f64>,
+    pub(crate) m_diag: Vec<f64>,
+    pub(crate) c_blocks: BlockCyclicMat,
+    pub(crate) k_blocks: BlockCyclicMat,
+    /// Force per unit length per newton of base force (x, z): non-zero at node 0 only.
+    pub(crate) base_unit: [[f64; 2]; 2],
+    /// Force per unit length per metre of wheel-centre displacement (x, z).
+    pub(crate) hub_unit: [Vec<f64>; 2],
+    /// Rows of the hub force map q -> force (x, z), N per unit q.
+    pub(crate) g: [Vec<f64>; 2],
+    /// The ring's rigid translation by 1 m in x and in z, as fields (d . u_R, d . u_theta, 0).
+    pub(crate) translation: [Vec<f64>; 2],
+    /// Hub force per metre of wheel-centre displacement at zero ring motion.
+    pub(crate) s_hub: [[f64; 2]; 2],
+    pub(crate) hub_static: [f64; 2],
+    /// R dtheta: converts per-unit-length nodal quantities to totals.
+    pub(crate) r_dtheta: f64,
+    /// The vehicle load (the stationary contact force), N.
+    pub(crate) load: f64,
+    /// max |u|, |w| of the stationary displacement, m.
+    pub(crate) q_max: f64,
+}
+
+impl LinearRing {
+    /// The ring loaded by prescribed base forces.
+    pub fn new(matrices: Matrices, rayleigh: Rayleigh) -> Result<Self> {
+        rayleigh.validate()?;
+        let ring = matrices.ring.clone();
+        let layout = ring.layout().clone();
+        let c_damped = CscMat::linear_combination(&[
+            (1.0, &matrices.C),
+            (rayleigh.alpha_m, &matrices.M),
+            (rayleigh.beta_k, &matrices.K),
+        ]);
+        let m_diag: Vec<f64> = (0..ring.dim()).map(|i| matrices.M.get(i, i)).collect();
+        let bx = ring.base_force_vector(1.0, 0.0);
+        let bz = ring.base_force_vector(0.0, 1.0);
+        let base_unit = [[bx[0], bx[1]], [bz[0], bz[1]]];
+        let hub_unit = [ring.hub_displacement_force(1.0, 0.0), ring.hub_displacement_force(0.0, 1.0)];
+        let g = ring.hub_force_rows();
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        // The hub force of the spring ends moved by d (ring at rest) is
+        // sum (kR (d . u_R) u_R + ktheta (d . u_theta) u_theta) R dtheta = g . q_d, with q_d the
+        // field (d . u_R, d . u_theta) at every node.
+        let unit_field = |dx: f64, dz: f64| {
+            let mut q = vec![0.0; ring.dim()];
+            for i in 0..ring.nodes() {
+                let (er, et) = (frame::e_r(ring.theta(i)), frame::e_theta(ring.theta(i)));
+                q[DOF * i] = dx * er[0] + dz * er[1];
+                q[DOF * i + 1] = dx * et[0] + dz * et[1];
+            }
+            q
+        };
+        let translation = [unit_field(1.0, 0.0), unit_field(0.0, 1.0)];
+        let (ux, uz) = (&translation[0], &translation[1]);
+        let s_hub = [[dot(&g[0], ux), dot(&g[0], uz)], [dot(&g[1], ux), dot(&g[1], uz)]];
+        let hub_static = ring.hub_force(&matrices.q_stationary);
+        let c_blocks = BlockCyclicMat::from_csc(&layout, &c_damped);
+        let k_blocks = BlockCyclicMat::from_csc(&layout, &matrices.K);
+        let r_dtheta = ring.params().R * ring.params().dtheta();
+        let load = ring.params().F;
+        let q_max = matrices.q_stationary.chunks_exact(DOF).fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs()));
+        Ok(Self {
+            matrices,
+            rayleigh,
+            contact: None,
+            c_damped,
+            m_diag,
+            c_blocks,
+            k_blocks,
+            base_unit,
+            hub_unit,
+            g,
+            translation,
+            s_hub,
+            hub_static,
+            r_dtheta,
+            load,
+            q_max,
+        })
+    }
+
+    /// Vertical hub force per metre of vertical wheel-centre displacement with the ring held,
+    /// pi R (kR + ktheta), N/m.
+    pub fn s_hub_zz(&self) -> f64 {
+        self.s_hub[1][1]
+    }
+
+    /// The same ring standing on a road through a unilateral contact spring and damper.
+    pub fn with_contact(mut self, contact: Contact) -> Result<Self> {
+        contact.validate()?;
+        self.contact = Some(contact);
+        Ok(self)
+    }
+
+    /// Vertical displacement of the base node (up), m, from the perturbation u.
+    fn base_up(&self, u: &[f64]) -> f64 {
+        // u_R(0) points down, u_theta(0) is horizontal.
+        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
+        u[0] * er[1] + u[1] * et[1]
+    }
+
+    /// The road contact force (unclipped) for a state and road input.
+    fn contact_force_unclipped(&self, c: &Contact, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
+        let d = inputs.road_z - self.base_up(u);
+        let d_rate = rates.road_z - self.base_up(v);
+        self.load + c.stiffness * d + c.damping * d_rate
+    }
+
+    /// The contact spring and damper per unit length at the base node's radial row, or zero.
+    fn contact_terms(&self, mode: u8) -> (f64, f64) {
+        match (self.contact, mode) {
+            (Some(c), CLOSED) => (c.stiffness / self.r_dtheta, c.damping / self.r_dtheta),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// The effective matrix a M + b C + c K in configuration `mode`, on the shared pattern.
+    pub fn effective_matrix(&self, mode: u8, a: f64, b: f64, c: f64) -> CscMat<f64> {
+        let m = &self.matrices;
+        let mut keff = CscMat::linear_combination(&[(a, &m.M), (b, &self.c_damped), (c, &m.K)]);
+        let (kc, cc) = self.contact_terms(mode);
+        if kc != 0.0 || cc != 0.0 {
+            keff.add(0, 0, c * kc + b * cc);
+        }
+        keff
+    }
+}
+
+impl LinearSystem for LinearRing {
+    type Outputs = Outputs;
+
+    fn dim(&self) -> usize {
+        self.m_diag.len()
+    }
+
+    fn mass(&self) -> &[f64] {
+        &self.m_diag
+    }
+
+    fn damping_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.c_blocks.mul_add_vec(s, x, y);
+        let (_, cc) = self.contact_terms(mode);
+        y[0] += s * cc * x[0];
+    }
+
+    fn stiffness_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.k_blocks.mul_add_vec(s, x, y);
+        let (kc, _) = self.contact_terms(mode);
+        y[0] += s * kc * x[0];
+    }
+
+    /// Base force at node 0, spring ends moved by the hub displacement and, with betaK, the
+    /// sidewall dampers driven by the hub velocity; with a road contact, the road moving the far
+    /// end of the contact spring (closed) or the stationary load released (lift-off).
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]) {
+        let bk = self.rayleigh.beta_k;
+        let (dx, dz) = (s * (inputs.hub_x + bk * rates.hub_x), s * (inputs.hub_z + bk * rates.hub_z));
+        let (hx, hz) = (&self.hub_unit[0][..y.len()], &self.hub_unit[1][..y.len()]);
+        for i in 0..y.len() {
+            y[i] += dx * hx[i] + dz * hz[i];
+        }
+        for (k, yk) in y.iter_mut().take(2).enumerate() {
+            *yk += s * (inputs.base_fx * self.base_unit[0][k] + inputs.base_fz * self.base_unit[1][k]);
+        }
+        if let Some(c) = self.contact {
+            // An upward force at the base is radially inward: base_unit[1] per newton.
+            let up = self.base_unit[1];
+            let f = if mode == CLOSED { c.stiffness * inputs.road_z + c.damping * rates.road_z } else { -self.load };
+            y[0] += s * f * up[0];
+            y[1] += s * f * up[1];
+        }
+    }
+
+    fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
+        let keff = self.effective_matrix(mode, a, b, c);
+        let ring = &self.matrices.ring;
+        match BlockCyclicLu::factor(&BlockCyclicMat::from_csc(ring.layout(), &keff)) {
+            Ok(lu) => Ok(Arc::new(lu)),
+            Err(_) => Ok(Arc::new(Mutex::new(SparseLu::with_symbolic(ring.symbolic().clone(), &keff)?))),
+        }
+    }
+
+    fn initial_mode(&self, inputs: &Inputs) -> u8 {
+        match self.contact {
+            Some(c) if self.load + c.stiffness * inputs.road_z > 0.0 => CLOSED,
+            Some(_) => OPEN,
+            None => OPEN,
+        }
+    }
+
+    fn mode_for(&self, mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
+        match self.contact {
+            Some(c) => {
+                if self.contact_force_unclipped(&c, u, v, inputs, rates) > 0.0 {
+                    CLOSED
+                } else {
+                    OPEN
+                }
+            }
+            None => mode,
+        }
+    }
+
+    /// The total deformation (stationary plus vibration, without the rigid translation by the
+    /// wheel centre) must stay within R/2, the range of the linear sidewall springs (56).
+    fn check_state(&self, u: &[f64], inputs: &Inputs) -> Result<()> {
+        let limit = 0.5 * self.matrices.ring.params().R;
+        // Quick bound: |u - u_d + q| <= max |u| + |d| + max |q|.
+        let u_max = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if u_max + inputs.hub_x.abs() + inputs.hub_z.abs() + self.q_max <= limit {
+            return Ok(());
+        }
+        let (deformation, node) = self.deformation(u, inputs, true);
+        if deformation.is_finite() && deformation <= limit {
+            Ok(())
+        } else {
+            Err(Error::Invalid(format!(
+                "displacement {deformation:.4} m at node {node} exceeds R/2 = {limit:.4} m: outside the model's range \
+                 (the input is too large for the linearised ring)"
+            )))
+        }
+    }
+
+    fn outputs(&self, st: &IntegratorState) -> Outputs {
+        let (u, v) = (&st.u[..], &st.v[..]);
+        let bk = self.rayleigh.beta_k;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let (dx, dz) = (st.inputs.hub_x + bk * st.rates.hub_x, st.inputs.hub_z + bk * st.rates.hub_z);
+        let hub = |k: usize| {
+            self.hub_static[k] + dot(&self.g[k], u) + bk * dot(&self.g[k], v)
+                - self.s_hub[k][0] * dx
+                - self.s_hub[k][1] * dz
+        };
+        let q = &self.matrices.q_stationary;
+        let contact_force = match self.contact {
+            Some(c) if st.mode == CLOSED => self.contact_force_unclipped(&c, u, v, &st.inputs, &st.rates).max(0.0),
+            Some(_) => 0.0,
+            None => self.load + st.inputs.base_fz,
+        };
+        Outputs {
+            hub_fx: hub(0),
+            hub_fz: hub(1),
+            base_u: q[0] + u[0],
+            base_w: q[1] + u[1],
+            energy: self.energy(u, v, &st.inputs),
+            contact_force,
+        }
+    }
+}
+
+impl LinearRing {
+    /// The largest |u| or |w| of the deformation at any node (the vibration u without the rigid
+    /// translation by the wheel-centre inputs; plus the stationary displacement if `total`), m,
+    /// and the node.
+    pub fn deformation(&self, u: &[f64], inputs: &Inputs, total: bool) -> (f64, usize) {
+        let q = &self.matrices.q_stationary;
+        let (tx, tz) = (&self.translation[0][..u.len()], &self.translation[1][..u.len()]);
+        let (dx, dz) = (inputs.hub_x, inputs.hub_z);
+        let mut worst = (0.0f64, 0usize);
+        for i in 0..u.len() / DOF {
+            let mut m = 0.0f64;
+            for k in DOF * i..DOF * i + 2 {
+                let mut d = u[k] - (dx * tx[k] + dz * tz[k]);
+                if total {
+                    d += q[k];
+                }
+                m = m.max(d.abs());
+            }
+            if m.is_nan() || m > worst.0 {
+                worst = (m, i);
+            }
+        }
+        worst
+    }
+
+    /// Mechanical energy of the vibration, J: (v'Mv + (u - u_d)'K(u - u_d)) / 2 R dtheta, with
+    /// u_d the rigid translation of the ring by the wheel-centre displacement (hubX, hubZ) (it
+    /// leaves every spring, internal and pressure force unchanged: K u_d = f_hub), so that a ring
+    /// carried along by its wheel centre has no energy. The contact spring is not included.
+    pub fn energy(&self, u: &[f64], v: &[f64], inputs: &Inputs) -> f64 {
+        let kinetic: f64 = v.iter().zip(&self.m_diag).map(|(vi, m)| m * vi * vi).sum();
+        let du: Vec<f64> = u
+            .iter()
+            .zip(&self.translation[0])
+            .zip(&self.translation[1])
+            .map(|((ui, tx), tz)| ui - inputs.hub_x * tx - inputs.hub_z * tz)
+            .collect();
+        let mut ku = vec![0.0; u.len()];
+        self.k_blocks.mul_add_vec(1.0, &du, &mut ku);
+        let potential: f64 = du.iter().zip(&ku).map(|(a, b)| a * b).sum();
+        0.5 * (kinetic + potential) * self.r_dtheta
+    }
+}

@@ -1,0 +1,104 @@
+"""Wheel-centre inputs (hubX, hubZ) and the energy output.
+
+Moving the wheel centre moves the far ends of all sidewall springs.  With the base loaded by
+a prescribed force (not a road), a slow displacement d of the wheel centre therefore ends in
+a rigid translation of the whole tyre by d: the hub force returns to the load, the base node
+moves with the hub, and nothing is strained.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ringtire_fmu import DAMPING, run_end_of_step
+
+H = 1e-4
+DURATION = 0.5  # s
+N_STEPS = int(round(DURATION / H))
+D = 1e-3  # m, final wheel-centre displacement
+RAMP = 0.05  # s
+
+
+def ramp(t: float) -> float:
+    return D * min(t / RAMP, 1.0)
+
+
+@pytest.fixture(scope="module")
+def translations(module_fmus):
+    out = {}
+    for name in ("hubZ", "hubX"):
+        inst = module_fmus.initialized(DAMPING, name=name)
+        static = inst.get_reals(["staticBaseU", "staticBaseW"])
+        _, y = run_end_of_step(
+            inst, H, N_STEPS, {name: ramp}, ["hubFz", "hubFx", "baseU", "baseW", "energy"]
+        )
+        out[name] = (static, y)
+    return out
+
+
+@pytest.mark.parametrize("name", ["hubZ", "hubX"])
+def test_slow_wheel_centre_displacement_translates_the_tyre_rigidly(translations, load, name):
+    (u0, w0), y = translations[name]
+    hub_fz, hub_fx, base_u, base_w, _ = y[-1]
+    # The ramp accelerates the tyre: the driven hub-force channel swings by ~53 N.
+    driven = y[:, 0] - load if name == "hubZ" else y[:, 1]
+    assert np.max(np.abs(driven)) > 10.0
+    # 0.45 s after the ramp the transient has decayed to ~1.5e-4 N (rate ~25 1/s) and the
+    # displacements are within 1e-7 relative of the rigid translation (measured).  Bounds:
+    # 1e-3 N for the forces (2e-5 of the transient's peak), 1e-5 relative for displacements.
+    assert hub_fz == pytest.approx(load, abs=1e-3)
+    assert hub_fx == pytest.approx(0.0, abs=1e-3)
+    if name == "hubZ":
+        # Up by D: the base node's radial displacement (positive outwards = down) is -D.
+        assert base_u - u0 == pytest.approx(-D, rel=1e-5)
+        assert base_w - w0 == pytest.approx(0.0, abs=1e-5 * D)
+    else:
+        # Forward by D: the tangential displacement (positive backwards) is -D.
+        assert base_w - w0 == pytest.approx(-D, rel=1e-5)
+        assert base_u - u0 == pytest.approx(0.0, abs=1e-5 * D)
+
+
+
+
+@pytest.mark.parametrize("name", ["hubZ", "hubX"])
+def test_energy_vanishes_after_a_rigid_translation(translations, name):
+    _, y = translations[name]
+    energy = y[-1, 4]
+    # The tyre is at rest and unstrained (see the previous test): the vibration energy about
+    # the (translated) stationary state is the decayed remainder of the ramp transient,
+    # < 1e-6 J (the ramp's peak vibration energy is ~1e-3 J).
+    assert energy < 1e-6, f"energy = {energy} J after a rigid translation by {D} m"
+
+
+@pytest.fixture(scope="module")
+def pulse_runs(module_fmus):
+    """A 2 ms, 100 N base-force pulse, then free vibration for 0.2 s."""
+    out = {}
+    for label, params in {"newmark": {}, "generalised-alpha": {"integrator": 2}}.items():
+        inst = module_fmus.initialized(params, name=label)
+        t, y = run_end_of_step(
+            inst, H, 2000, {"baseFz": lambda t: 100.0 if t <= 2e-3 + 1e-12 else 0.0}, ["energy"]
+        )
+        free = t >= 2e-3 + H  # the input is zero over every step from here on
+        out[label] = y[free, 0]
+    return out
+
+
+def test_undamped_newmark_keeps_the_vibration_energy(pulse_runs):
+    energy = pulse_runs["newmark"]
+    # The trapezoidal rule (beta = 1/4, gamma = 1/2) adds no numerical damping.  The
+    # energy (v'Mv + u'Ku)/2 is not an exact invariant here (the follower pressure makes K
+    # non-symmetric); measured: it stays within 1.1e-5 of its value over 0.2 s (about 50
+    # periods of the 241 Hz mode), with no trend.  Bound 1e-4: any numerical damping of the
+    # documented generalised-alpha kind (1.4 % here, below) or an instability would fail.
+    assert energy[0] > 1e-3
+    spread = (energy.max() - energy.min()) / energy[0]
+    assert spread < 1e-4, f"energy spread {spread:.3g} of its value in free vibration"
+
+
+def test_generalised_alpha_dissipates_energy(pulse_runs):
+    energy = pulse_runs["generalised-alpha"]
+    # integrator = 2 (rhoInf = 0.9) damps numerically: measured loss 1.4 % over 0.2 s.
+    assert energy[-1] < 0.995 * energy[0]
+    assert energy.max() <= energy[0] * (1 + 1e-6)  # it never gains energy

@@ -1,0 +1,91 @@
+"""Validation of the packaged FMU and a plain run of its default experiment with fmpy."""
+
+from __future__ import annotations
+
+import numpy as np
+from fmpy import simulate_fmu
+from fmpy.validation import validate_fmu
+
+
+
+def test_validate_fmu_reports_no_problems(fmu_path):
+    # fmpy checks the modelDescription.xml against the FMI 2.0 schema, the variable names,
+    # the ModelStructure, start values, causality/variability combinations and units.
+    problems = validate_fmu(str(fmu_path))
+    assert problems == [], "fmpy.validate_fmu found problems:\n" + "\n".join(problems)
+
+
+def test_model_description_declares_the_documented_interface(model_description):
+    md = model_description
+    assert md.fmiVersion == "2.0"
+    assert md.coSimulation is not None and md.modelExchange is None
+    cs = md.coSimulation
+    assert cs.modelIdentifier == "RingTire"
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert cs.canHandleVariableCommunicationStepSize
+    assert not cs.canBeInstantiatedOnlyOncePerProcess
+    by_name = {v.name: v for v in md.modelVariables}
+    assert [n for n, v in by_name.items() if v.causality == "input"] == [
+        "baseFx", "baseFz", "hubX", "hubZ",
+    ]
+    assert [n for n, v in by_name.items() if v.causality == "output"] == [
+        "hubFx", "hubFz", "baseU", "baseW", "energy",
+    ]
+    # No direct feedthrough (INPUT TIMING): no output depends on anything during steps.
+    for unknown in md.outputs:
+        assert unknown.dependencies == [], f"{unknown.variable.name} declares dependencies"
+    # fmpy keeps the attributes of DefaultExperiment as strings.
+    assert float(md.defaultExperiment.startTime) == 0.0
+    assert float(md.defaultExperiment.stopTime) == 0.1
+    assert float(md.defaultExperiment.stepSize) == 1e-4
+
+
+def test_default_experiment_stays_at_rest_with_sane_calculated_parameters(fmu_path, load):
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, category.decode(), message.decode()))
+
+    result = simulate_fmu(
+        str(fmu_path),
+        output=[
+            "hubFz", "hubFx", "energy", "staticHubFz", "newtonIterations",
+            "newtonResidual", "verticalStiffness", "longitudinalStiffness",
+        ],
+        logger=logger,
+    )
+    errors = [m for m in messages if m[0] >= 3]
+    assert errors == [], f"FMU logged errors: {errors}"
+    t = result["time"]
+    # Default experiment: 0 .. 0.1 s, output every stepSize = 1e-4 s -> 1001 samples.
+    assert t[0] == 0.0
+    assert np.isclose(t[-1], 0.1, rtol=0, atol=1e-12), f"run ended at t = {t[-1]}"
+    assert len(t) == 1001
+
+    # With no input the tyre stays in its stationary state.  The staggered scheme balances
+    # hub and load forces to round-off (~1e-13 relative); 1e-6 relative is the acceptance
+    # bound of the brief and leaves ample room while still catching any drift or noise
+    # (a drift of even 2.5 mN over 1000 steps would fail).
+    hub_fz = result["hubFz"]
+    assert np.all(np.abs(hub_fz - load) <= 1e-6 * load), (
+        f"hubFz deviates from load by up to {np.max(np.abs(hub_fz - load))} N"
+    )
+    # At rest the vibration energy about the stationary state is zero and hubFx vanishes.
+    assert np.all(result["energy"] == 0.0)
+    assert np.all(np.abs(result["hubFx"]) <= 1e-9 * load)
+
+    # Calculated parameters: the stationary wheel-centre force equals the load to round-off
+    # for the staggered scheme (1e-9 relative = 2.5 uN); Newton needed at least one
+    # iteration (the ring is loaded, so the undeformed state is not a solution) and reached
+    # a tiny relative residual; the loaded rotating tyre is stiff in both directions.
+    static_hub_fz = result["staticHubFz"][-1]
+    assert abs(static_hub_fz - load) <= 1e-9 * load, f"staticHubFz = {static_hub_fz!r}"
+    assert result["newtonIterations"][-1] > 0
+    assert 0.0 <= result["newtonResidual"][-1] < 1e-8
+    k_z = result["verticalStiffness"][-1]
+    k_x = result["longitudinalStiffness"][-1]
+    assert np.isfinite(k_z) and k_z > 0
+    assert np.isfinite(k_x) and k_x > 0
+    # Calculated parameters are fixed: constant over the run.
+    for name in ("staticHubFz", "newtonIterations", "verticalStiffness"):
+        assert np.all(result[name] == result[name][0]), f"{name} changed during the run"
