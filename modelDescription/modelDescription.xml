@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{948e7793-7954-428e-517f-64a73a4fe421}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{0ddf1d6c-9f15-92e0-c70a-4bc96829f9c6}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingTire" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -34,6 +34,9 @@
     </Unit>
     <Unit name="1/s">
       <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -92,12 +95,12 @@
       <Real unit="N" min="0.0" max="100000000.0" start="2452.5"/>
     </ScalarVariable>
     <!-- index="12" -->
-    <ScalarVariable name="alphaM" valueReference="11" description="Rayleigh damping, mass-proportional coefficient" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" max="1000000.0" start="0.0"/>
+    <ScalarVariable name="alphaM" valueReference="11" description="Rayleigh damping, mass-proportional coefficient (0 with betaK = 0: the paper&apos;s undamped model)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index="13" -->
     <ScalarVariable name="betaK" valueReference="12" description="Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+      <Real unit="s" min="0.0" max="1.0" start="2e-5"/>
     </ScalarVariable>
     <!-- index="14" -->
     <ScalarVariable name="newmarkBeta" valueReference="13" description="Newmark beta (integrator = 1); unconditionally stable for 2 beta &gt;= gamma &gt;= 1/2" causality="parameter" variability="fixed" initial="exact">
@@ -116,107 +119,129 @@
       <Real unit="1" min="0.0" max="1.0" start="0.9"/>
     </ScalarVariable>
     <!-- index="18" -->
+    <ScalarVariable name="contact" valueReference="54" description="Base condition: 1 prescribed base force (baseFx, baseFz; the paper&apos;s), 2 road (contact spring and damper on roadZ; cannot pull)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
+    </ScalarVariable>
+    <!-- index="19" -->
+    <ScalarVariable name="kContact" valueReference="17" description="Road contact stiffness between the base node and the road (contact = 2; &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" min="0.0" max="1000000000000.0" start="2000000.0"/>
+    </ScalarVariable>
+    <!-- index="20" -->
+    <ScalarVariable name="cContact" valueReference="18" description="Road contact damping (contact = 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0.0" max="1000000000.0" start="50.0"/>
+    </ScalarVariable>
+    <!-- index="21" -->
     <ScalarVariable name="nodes" valueReference="50" description="Number of nodes on the circumference" causality="parameter" variability="fixed" initial="exact">
       <Integer min="8" max="65536" start="128"/>
     </ScalarVariable>
-    <!-- index="19" -->
+    <!-- index="22" -->
     <ScalarVariable name="scheme" valueReference="51" description="Discretisation: 1 staggered (converges, balances exactly), 2 collocated (the paper&apos;s, locks)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index="20" -->
+    <!-- index="23" -->
     <ScalarVariable name="integrator" valueReference="52" description="Time integrator: 1 Newmark (newmarkBeta, newmarkGamma), 2 generalised-alpha (rhoInf)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index="21" -->
+    <!-- index="24" -->
     <ScalarVariable name="nonlinear" valueReference="60" description="Geometrically nonlinear stationary state (false: linear about the undeformed ring)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index="22" -->
+    <!-- index="25" -->
     <ScalarVariable name="baseFx" valueReference="20" description="Dynamic contact force at the base, x (forward)" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index="23" -->
+    <!-- index="26" -->
     <ScalarVariable name="baseFz" valueReference="21" description="Dynamic contact force at the base, z (up)" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
-    <!-- index="24" -->
+    <!-- index="27" -->
     <ScalarVariable name="hubX" valueReference="22" description="Wheel-centre displacement from its stationary position, x (forward)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index="25" -->
+    <!-- index="28" -->
     <ScalarVariable name="hubZ" valueReference="23" description="Wheel-centre displacement from its stationary position, z (up)" causality="input" variability="continuous">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
-    <!-- index="26" -->
+    <!-- index="29" -->
+    <ScalarVariable name="roadZ" valueReference="24" description="Road height under the contact point relative to its stationary level (contact = 2)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index="30" -->
     <ScalarVariable name="hubFx" valueReference="30" description="Total force of the ring on the wheel centre, x (forward)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index="27" -->
+    <!-- index="31" -->
     <ScalarVariable name="hubFz" valueReference="31" description="Total force of the ring on the wheel centre, z (up); equals load at rest" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index="28" -->
+    <!-- index="32" -->
     <ScalarVariable name="baseU" valueReference="32" description="Total radial displacement of the base node (positive outwards, i.e. down)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index="29" -->
+    <!-- index="33" -->
     <ScalarVariable name="baseW" valueReference="33" description="Total tangential displacement of the base node (positive along the material flow, i.e. backwards)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index="30" -->
+    <!-- index="34" -->
     <ScalarVariable name="energy" valueReference="34" description="Mechanical energy of the vibration about the stationary state" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- index="31" -->
+    <!-- index="35" -->
+    <ScalarVariable name="contactForce" valueReference="35" description="Vertical contact force on the base: road contact force (&gt;= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index="36" -->
     <ScalarVariable name="staticBaseU" valueReference="40" description="Stationary radial displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index="32" -->
+    <!-- index="37" -->
     <ScalarVariable name="staticBaseW" valueReference="41" description="Stationary tangential displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- index="33" -->
+    <!-- index="38" -->
     <ScalarVariable name="staticHubFz" valueReference="42" description="Stationary vertical wheel-centre force (equals load for the staggered scheme)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- index="34" -->
+    <!-- index="39" -->
     <ScalarVariable name="verticalStiffness" valueReference="43" description="Static vertical stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index="35" -->
+    <!-- index="40" -->
     <ScalarVariable name="longitudinalStiffness" valueReference="44" description="Static longitudinal stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="N/m"/>
     </ScalarVariable>
-    <!-- index="36" -->
+    <!-- index="41" -->
     <ScalarVariable name="newtonResidual" valueReference="45" description="Final residual of the stationary solve, relative to the applied force scale" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
-    <!-- index="37" -->
+    <!-- index="42" -->
     <ScalarVariable name="newtonIterations" valueReference="53" description="Newton iterations of the stationary solve" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
       <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21 24 25"/>
-      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21 24 25"/>
-      <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="29" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 18 19 21"/>
+      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24 27 28"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24 27 28"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies="11 18 19 26 29"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

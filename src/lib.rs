@@ -14,6 +14,7 @@ pub mod arnoldi;
 pub mod dynamics;
 pub mod error;
 pub mod ring;
+pub mod road;
 pub mod sparse;
 
 pub use error::{Error, Result};

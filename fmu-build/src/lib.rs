@@ -32,9 +32,20 @@ pub fn ringtire() -> FmuSpec {
     }
 }
 
+/// The QuarterCar FMU, a co-simulation partner for RingTire.
+pub fn quarter_car() -> FmuSpec {
+    FmuSpec {
+        description: &quarter_car_fmu::DESCRIPTION,
+        cdylib_package: "quarter-car-cdylib",
+        cdylib_name: "quarter_car_cdylib",
+        documentation: quarter_car_fmu::documentation::PROSE,
+        checked_in_description: "modelDescription/QuarterCar/modelDescription.xml",
+    }
+}
+
 /// Every FMU of the workspace.
 pub fn all() -> Vec<FmuSpec> {
-    vec![ringtire()]
+    vec![ringtire(), quarter_car()]
 }
 
 /// The workspace root (the parent of this crate).

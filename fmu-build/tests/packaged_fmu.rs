@@ -45,7 +45,7 @@ fn life_cycle_with_state_rewind_serialisation_and_reset() {
     let mut inst = import.instantiate_cs("ringtire-test", false, false).expect("instantiate");
     Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
     Common::enter_initialization_mode(&mut inst).unwrap();
-    inst.set_real(&[r::ALPHA_M, r::BETA_K], &[10.0, 2e-5]).unwrap();
+    inst.set_real(&[r::ALPHA_M, r::BETA_K], &[20.0, 1e-5]).unwrap();
     Common::exit_initialization_mode(&mut inst).unwrap();
     let mut iters = [0];
     inst.get_integer(&[i::NEWTON_ITERATIONS], &mut iters).unwrap();
@@ -87,8 +87,43 @@ fn life_cycle_with_state_rewind_serialisation_and_reset() {
     assert_eq!(y, at_rest);
     let mut alpha = [1.0];
     inst.get_real(&[r::ALPHA_M], &mut alpha).unwrap();
-    assert_eq!(alpha[0], 0.0, "start value after reset");
+    assert_eq!(alpha[0], 10.0, "start value after reset");
     inst.do_step(0.0, H, true).unwrap();
     Common::terminate(&mut inst).unwrap();
     // Dropping the instance frees it (fmi2FreeInstance).
+}
+
+/// The packaged QuarterCar: at rest it stays at static equilibrium; an extra constant force on
+/// the wheel centre (no road under this model alone) accelerates the whole quarter car at
+/// dF / (ms + mu) once the suspension transient has died out.
+#[test]
+fn quarter_car_rests_and_accelerates_as_a_whole() {
+    use quarter_car_fmu::variables::real as q;
+    let path = fmu_build::target_dir().join("fmu").join("QuarterCar.fmu");
+    assert!(path.is_file(), "{} not found: run `cargo run -p fmu-build --release` first", path.display());
+    let import: Fmi2Import = fmi::import::from_path(&path).expect("FMU unpacks");
+    assert_eq!(
+        fmi::traits::FmiImport::model_description(&import).guid,
+        quarter_car_fmu::DESCRIPTION.guid(),
+        "stale FMU"
+    );
+    let mut inst = import.instantiate_cs("quarter-car-test", false, false).expect("instantiate");
+    Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut inst).unwrap();
+    Common::exit_initialization_mode(&mut inst).unwrap();
+    let mut y = [0.0; 3];
+    for k in 0..1000 {
+        inst.do_step(k as f64 * 1e-3, 1e-3, true).unwrap();
+    }
+    inst.get_real(&[q::HUB_Z, q::BODY_Z, q::BODY_ACC], &mut y).unwrap();
+    assert_eq!(y, [0.0; 3], "static equilibrium");
+    let df = 250.0;
+    for k in 1000..6000 {
+        inst.set_real(&[q::HUB_FZ], &[2452.5 + df]).unwrap();
+        inst.do_step(k as f64 * 1e-3, 1e-3, true).unwrap();
+    }
+    inst.get_real(&[q::HUB_Z, q::BODY_Z, q::BODY_ACC], &mut y).unwrap();
+    // The free-free pair's only vibration, the relative mode sqrt(ks (1/ms + 1/mu)) = 3.5 Hz at
+    // zeta = cs / (2 sqrt(ks ms mu / (ms + mu))) = 0.68, has decayed long before 5 s.
+    assert!((y[2] - df / 250.0).abs() < 1e-6, "body acceleration {}", y[2]);
 }

@@ -3,6 +3,10 @@
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use std::sync::Arc;
+
+use ringtire::dynamics::{Contact, LinearRing, Method, QuarterCarParams, Rayleigh, RingQuarterCar};
+use ringtire::road::{RandomRoad, RoadProfile};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
 use serde::Serialize;
 
@@ -48,6 +52,154 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Road height under the contact point over time (the scenarios' input), as CSV.
+    Road {
+        #[command(flatten)]
+        road: RoadArgs,
+        #[command(flatten)]
+        run: RunArgs,
+        /// Rotation speed Omega, rad/s (the road speed is Omega R).
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        omega: f64,
+        /// Ring radius R, m.
+        #[arg(long, default_value_t = 0.285)]
+        radius: f64,
+    },
+    /// The tyre on a road under a quarter car, integrated as one system (the monolithic
+    /// reference for co-simulation): time histories as CSV, peaks and the lowest coupled modes
+    /// as JSON.
+    Coupled {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        road: RoadArgs,
+        #[command(flatten)]
+        run: RunArgs,
+        #[command(flatten)]
+        car: CarArgs,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// A road profile.
+#[derive(Args, Debug, Clone)]
+struct RoadArgs {
+    /// flat, bump (1 - cos bump) or random (ISO 8608).
+    #[arg(long, default_value = "bump")]
+    road: String,
+    /// Bump height, m.
+    #[arg(long, default_value_t = 0.01, allow_negative_numbers = true)]
+    bump_height: f64,
+    /// Bump length, m.
+    #[arg(long, default_value_t = 0.2)]
+    bump_length: f64,
+    /// Distance from the start to the bump, m.
+    #[arg(long, default_value_t = 1.0)]
+    bump_start: f64,
+    /// ISO 8608 roughness class, A-H.
+    #[arg(long, default_value = "B")]
+    road_class: char,
+    /// Seed of the random road.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Fade-in length of the random road, m.
+    #[arg(long, default_value_t = 2.0)]
+    fade: f64,
+}
+
+impl RoadArgs {
+    fn profile(&self) -> Result<RoadProfile, String> {
+        let p = match self.road.as_str() {
+            "flat" => RoadProfile::Flat,
+            "bump" => RoadProfile::Bump { height: self.bump_height, length: self.bump_length, start: self.bump_start },
+            "random" => {
+                RoadProfile::Random(RandomRoad::new(self.road_class, self.seed, self.fade).map_err(|e| e.to_string())?)
+            }
+            other => return Err(format!("--road `{other}` is not one of flat, bump, random")),
+        };
+        p.validate().map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+}
+
+/// Duration, step and output of a time-domain run.
+#[derive(Args, Debug, Clone)]
+struct RunArgs {
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    duration: f64,
+    /// Time step, s.
+    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
+    dt: f64,
+    /// Write the time histories to this CSV file ("-" for standard output).
+    #[arg(long)]
+    csv: Option<std::path::PathBuf>,
+}
+
+impl RunArgs {
+    fn validate(&self) -> Result<usize, String> {
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Err(format!("--duration = {} s must be > 0", self.duration));
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= self.duration) {
+            return Err(format!("--dt = {} s must be in (0, duration]", self.dt));
+        }
+        let steps = (self.duration / self.dt).round();
+        if steps > 1e8 {
+            return Err(format!("{steps:e} steps requested (at most 1e8)"));
+        }
+        Ok(steps as usize)
+    }
+
+    fn write_csv(&self, header: &str, rows: impl Iterator<Item = Vec<f64>>) -> Result<(), String> {
+        let Some(path) = &self.csv else { return Ok(()) };
+        let mut text = String::from(header);
+        text.push('\n');
+        for row in rows {
+            let line: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+            text.push_str(&line.join(","));
+            text.push('\n');
+        }
+        if path.as_os_str() == "-" {
+            print!("{text}");
+            Ok(())
+        } else {
+            std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        }
+    }
+}
+
+/// The quarter car, the road contact and the damping of the coupled run.
+#[derive(Args, Debug, Clone)]
+struct CarArgs {
+    /// Sprung mass, kg.
+    #[arg(long, default_value_t = 210.0)]
+    ms: f64,
+    /// Unsprung mass (without the tyre ring), kg.
+    #[arg(long, default_value_t = 40.0)]
+    mu: f64,
+    /// Suspension stiffness, N/m.
+    #[arg(long, default_value_t = 16000.0)]
+    ks: f64,
+    /// Suspension damping, N s/m.
+    #[arg(long, default_value_t = 1000.0)]
+    cs: f64,
+    /// Gravity, m/s^2.
+    #[arg(long, default_value_t = 9.81)]
+    gravity: f64,
+    /// Road contact stiffness, N/m.
+    #[arg(long, default_value_t = 2e6)]
+    k_contact: f64,
+    /// Road contact damping, N s/m.
+    #[arg(long, default_value_t = 50.0)]
+    c_contact: f64,
+    /// Rayleigh mass coefficient of the ring, 1/s (the FMU's default light damping).
+    #[arg(long, default_value_t = 10.0)]
+    alpha_m: f64,
+    /// Rayleigh stiffness coefficient of the ring, s (the FMU's default light damping).
+    #[arg(long, default_value_t = 2e-5)]
+    beta_k: f64,
 }
 
 /// Every model parameter, SI units; defaults are the paper's load case (Table 2, p = 2.5 bar,
@@ -327,8 +479,103 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
         }
+        Command::Road { road, run, omega, radius } => {
+            let steps = run.validate()?;
+            let profile = road.profile()?;
+            let speed = omega * radius;
+            let csv = RunArgs { csv: Some(run.csv.clone().unwrap_or_else(|| "-".into())), ..run };
+            csv.write_csv(
+                "time,roadZ",
+                (0..=steps).map(|k| {
+                    let t = k as f64 * csv.dt;
+                    vec![t, profile.height_at(speed * t)]
+                }),
+            )?;
+        }
+        Command::Coupled { model, road, run, car, json } => {
+            run.validate()?;
+            let profile = road.profile()?;
+            let (ring, st) = model.solve()?;
+            let speed = ring.params().Omega * ring.params().R;
+            let rayleigh = Rayleigh { alpha_m: car.alpha_m, beta_k: car.beta_k };
+            let contact = Contact { stiffness: car.k_contact, damping: car.c_contact };
+            let linear = LinearRing::new(ring.linearise(&st), rayleigh)
+                .and_then(|l| l.with_contact(contact))
+                .map_err(|e| e.to_string())?;
+            let qc = QuarterCarParams { ms: car.ms, mu: car.mu, ks: car.ks, cs: car.cs, g: car.gravity };
+            let sys = Arc::new(RingQuarterCar::new(Arc::new(linear), qc).map_err(|e| e.to_string())?);
+            let res =
+                sys.run_on_road(&profile, speed, run.duration, run.dt, Method::default()).map_err(|e| e.to_string())?;
+            run.write_csv(
+                "time,roadZ,hubFz,hubZ,bodyZ,bodyAcc,contactForce",
+                res.time
+                    .iter()
+                    .zip(&res.road_z)
+                    .zip(&res.outputs)
+                    .map(|((t, z), o)| vec![*t, *z, o.hub_fz, o.hub_z, o.body_z, o.body_acc, o.contact_force]),
+            )?;
+            let modes = sys.eigenvalues(2).map_err(|e| e.to_string())?;
+            let load = ring.params().F;
+            let peak = |f: &dyn Fn(&ringtire::dynamics::CoupledOutputs) -> f64| {
+                res.outputs.iter().map(f).fold(0.0f64, |m, x| m.max(x.abs()))
+            };
+            let summary = CoupledOut {
+                road_speed_m_per_s: speed,
+                peak_dynamic_hub_fz_n: peak(&|o| o.hub_fz - load),
+                peak_body_acc_m_per_s2: peak(&|o| o.body_acc),
+                peak_hub_z_m: peak(&|o| o.hub_z),
+                min_contact_force_n: res.outputs.iter().map(|o| o.contact_force).fold(f64::INFINITY, f64::min),
+                airborne_time_s: res.outputs.iter().filter(|o| o.contact_force == 0.0).count() as f64 * run.dt,
+                modes: modes
+                    .iter()
+                    .map(|l| CoupledMode {
+                        frequency_hz: l.norm() / (2.0 * std::f64::consts::PI),
+                        damped_frequency_hz: l.im / (2.0 * std::f64::consts::PI),
+                        damping_ratio: -l.re / l.norm(),
+                    })
+                    .collect(),
+            };
+            if json {
+                println!("{}", serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
+            } else if run.csv.as_deref().is_none_or(|p| p.as_os_str() != "-") {
+                println!("road speed             {:.3} m/s", summary.road_speed_m_per_s);
+                println!("peak dynamic hub force {:.3} N", summary.peak_dynamic_hub_fz_n);
+                println!("peak body acceleration {:.4} m/s2", summary.peak_body_acc_m_per_s2);
+                println!(
+                    "min contact force      {:.3} N, airborne {:.4} s",
+                    summary.min_contact_force_n, summary.airborne_time_s
+                );
+                for m in &summary.modes {
+                    println!(
+                        "mode {:.4} Hz (damped {:.4} Hz), damping ratio {:.4}",
+                        m.frequency_hz, m.damped_frequency_hz, m.damping_ratio
+                    );
+                }
+            }
+        }
     }
     Ok(())
+}
+
+#[derive(Serialize)]
+struct CoupledMode {
+    /// |lambda| / (2 pi), Hz.
+    frequency_hz: f64,
+    /// Im(lambda) / (2 pi), Hz.
+    damped_frequency_hz: f64,
+    damping_ratio: f64,
+}
+
+#[derive(Serialize)]
+struct CoupledOut {
+    road_speed_m_per_s: f64,
+    peak_dynamic_hub_fz_n: f64,
+    peak_body_acc_m_per_s2: f64,
+    peak_hub_z_m: f64,
+    min_contact_force_n: f64,
+    airborne_time_s: f64,
+    /// The body and wheel-hop modes (lowest first).
+    modes: Vec<CoupledMode>,
 }
 
 fn main() -> ExitCode {

@@ -236,3 +236,50 @@ impl LinearSystem for RingQuarterCar {
         CoupledOutputs { hub_fz, hub_z: zu, body_z: st.u[n], body_acc: st.a[n], contact_force }
     }
 }
+
+/// Time histories of a run of the coupled system on a road.
+#[derive(Clone, Debug)]
+pub struct CoupledRun {
+    pub time: Vec<f64>,
+    pub road_z: Vec<f64>,
+    pub outputs: Vec<CoupledOutputs>,
+}
+
+impl RingQuarterCar {
+    /// Runs from static equilibrium over `road` at `speed` (m/s) for `duration` s with steps of
+    /// `dt` (the road height of each step's end is reached linearly, as in the FMUs).
+    pub fn run_on_road(
+        self: &Arc<Self>,
+        road: &crate::road::RoadProfile,
+        speed: f64,
+        duration: f64,
+        dt: f64,
+        method: crate::dynamics::Method,
+    ) -> Result<CoupledRun> {
+        road.validate()?;
+        if !(dt > 0.0 && duration > 0.0 && (duration / dt) < 1e8) {
+            return Err(Error::Invalid(format!(
+                "duration {duration} s and step {dt} s must be > 0 (at most 1e8 steps)"
+            )));
+        }
+        let mut it = crate::dynamics::Integrator::new(self.clone(), method, dt, Inputs::default(), 0.0)?;
+        let steps = (duration / dt).round() as usize;
+        let mut run = CoupledRun {
+            time: Vec::with_capacity(steps + 1),
+            road_z: Vec::with_capacity(steps + 1),
+            outputs: Vec::with_capacity(steps + 1),
+        };
+        run.time.push(0.0);
+        run.road_z.push(0.0);
+        run.outputs.push(it.outputs());
+        for k in 1..=steps {
+            let t = k as f64 * dt;
+            let z = road.height_at(speed * t);
+            it.advance(dt, &Inputs { road_z: z, ..Inputs::default() })?;
+            run.time.push(t);
+            run.road_z.push(z);
+            run.outputs.push(it.outputs());
+        }
+        Ok(run)
+    }
+}

@@ -75,7 +75,10 @@ def test_energy_vanishes_after_a_rigid_translation(translations, name):
 def pulse_runs(module_fmus):
     """A 2 ms, 100 N base-force pulse, then free vibration for 0.2 s."""
     out = {}
-    for label, params in {"newmark": {}, "generalised-alpha": {"integrator": 2}}.items():
+    # Undamped (the FMU's default light damping switched off) to see the integrators' own energy
+    # behaviour.
+    undamped = {"alphaM": 0.0, "betaK": 0.0}
+    for label, params in {"newmark": undamped, "generalised-alpha": {"integrator": 2, **undamped}}.items():
         inst = module_fmus.initialized(params, name=label)
         t, y = run_end_of_step(
             inst, H, 2000, {"baseFz": lambda t: 100.0 if t <= 2e-3 + 1e-12 else 0.0}, ["energy"]

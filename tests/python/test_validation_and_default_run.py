@@ -26,10 +26,10 @@ def test_model_description_declares_the_documented_interface(model_description):
     assert not cs.canBeInstantiatedOnlyOncePerProcess
     by_name = {v.name: v for v in md.modelVariables}
     assert [n for n, v in by_name.items() if v.causality == "input"] == [
-        "baseFx", "baseFz", "hubX", "hubZ",
+        "baseFx", "baseFz", "hubX", "hubZ", "roadZ",
     ]
     assert [n for n, v in by_name.items() if v.causality == "output"] == [
-        "hubFx", "hubFz", "baseU", "baseW", "energy",
+        "hubFx", "hubFz", "baseU", "baseW", "energy", "contactForce",
     ]
     # No direct feedthrough (INPUT TIMING): no output depends on anything during steps.
     for unknown in md.outputs:

@@ -61,10 +61,13 @@ profile.</li>
 <li><code>nodes</code> = 128 resolves the modes below 700 Hz within 0.5 %; the default
 <code>maxStep</code> = 1e-4 s gives a period error of (2 &pi; f maxStep)<sup>2</sup>/12, 0.5 % at
 400 Hz. The time step is unconditionally stable (1e-3 s steps stay bounded).</li>
-<li>The paper's model has no damping, and neither do the defaults. For time-domain work add light
-damping, for example <code>alphaM</code> = 10 1/s and <code>betaK</code> = 2e-5 s (about 1.5 % of
-critical at 150 Hz, and strong damping of the grid-scale modes), or use
-<code>integrator</code> = 2 (generalised-alpha, <code>rhoInf</code> = 0.9).</li>
+<li>The paper's model has no damping. The FMU defaults to light Rayleigh damping,
+<code>alphaM</code> = 10 1/s and <code>betaK</code> = 2e-5 s (about 1.5 % of critical at 150 Hz, and strong
+damping of the grid-scale modes): in a co-simulation the coupling delay of one communication step
+feeds energy into the undamped ring modes, and an undamped tyre coupled to a quarter car grows
+unstable at 1e-4 s steps. Set both to 0 to reproduce the paper's (frequency-domain) results; the
+generalised-alpha integrator (<code>integrator</code> = 2) adds numerical damping of the highest
+modes only.</li>
 <li><code>verticalStiffness</code> and <code>longitudinalStiffness</code> are the static stiffnesses
 at the contact point of the loaded, rotating tyre with the wheel centre held.</li>
 </ul>

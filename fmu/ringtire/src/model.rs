@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use fmi2_cs::bytes::{ByteReader, ByteWriter};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
-use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
 use crate::variables::{DESCRIPTION, boolean as b, integer as i, real as r};
@@ -30,6 +30,7 @@ struct Settings {
     rayleigh: Rayleigh,
     method: Method,
     max_step: f64,
+    contact: Option<Contact>,
 }
 
 fn settings(v: &Store) -> Result<Settings, ModelError> {
@@ -62,7 +63,13 @@ fn settings(v: &Store) -> Result<Settings, ModelError> {
             )));
         }
     };
+    let contact = match v.integer(i::CONTACT) {
+        1 => None,
+        2 => Some(Contact { stiffness: v.real(r::K_CONTACT), damping: v.real(r::C_CONTACT) }),
+        s => return Err(ModelError::error(format!("parameter `contact` = {s} is outside the allowed range {{1, 2}}"))),
+    };
     Ok(Settings {
+        contact,
         params,
         scheme,
         nonlinear: v.boolean(b::NONLINEAR),
@@ -78,6 +85,7 @@ fn inputs(v: &Store) -> Inputs {
         base_fz: v.real(r::BASE_FZ),
         hub_x: v.real(r::HUB_X),
         hub_z: v.real(r::HUB_Z),
+        road_z: v.real(r::ROAD_Z),
         ..Inputs::default()
     }
 }
@@ -109,7 +117,11 @@ impl Prepared {
         }
         let matrices = ring.linearise(&state);
         let contact_stiffness = matrices.contact_stiffness().map_err(error)?;
-        let sys = Arc::new(LinearRing::new(matrices, s.rayleigh).map_err(error)?);
+        let mut linear = LinearRing::new(matrices, s.rayleigh).map_err(error)?;
+        if let Some(c) = s.contact {
+            linear = linear.with_contact(c).map_err(error)?;
+        }
+        let sys = Arc::new(linear);
         ctx.log(
             "logInit",
             Status::Ok,
@@ -179,6 +191,7 @@ impl RingTire {
         v.set_real(r::BASE_U, out.base_u);
         v.set_real(r::BASE_W, out.base_w);
         v.set_real(r::ENERGY, out.energy);
+        v.set_real(r::CONTACT_FORCE, out.contact_force);
     }
 
     fn start_integrator(
@@ -229,6 +242,7 @@ impl Model for RingTire {
             v.set_real(r::BASE_U, out.base_u);
             v.set_real(r::BASE_W, out.base_w);
             v.set_real(r::ENERGY, out.energy);
+            v.set_real(r::CONTACT_FORCE, out.contact_force);
             return Ok(());
         }
         // No direct feedthrough: inputs set now act over the next step.

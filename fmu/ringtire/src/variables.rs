@@ -26,17 +26,21 @@ pub mod real {
     pub const NEWMARK_GAMMA: u32 = 14;
     pub const MAX_STEP: u32 = 15;
     pub const RHO_INF: u32 = 16;
+    pub const K_CONTACT: u32 = 17;
+    pub const C_CONTACT: u32 = 18;
     // Inputs.
     pub const BASE_FX: u32 = 20;
     pub const BASE_FZ: u32 = 21;
     pub const HUB_X: u32 = 22;
     pub const HUB_Z: u32 = 23;
+    pub const ROAD_Z: u32 = 24;
     // Outputs.
     pub const HUB_FX: u32 = 30;
     pub const HUB_FZ: u32 = 31;
     pub const BASE_U: u32 = 32;
     pub const BASE_W: u32 = 33;
     pub const ENERGY: u32 = 34;
+    pub const CONTACT_FORCE: u32 = 35;
     // Calculated parameters.
     pub const STATIC_BASE_U: u32 = 40;
     pub const STATIC_BASE_W: u32 = 41;
@@ -53,6 +57,7 @@ pub mod integer {
     pub const SCHEME: u32 = 51;
     pub const INTEGRATOR: u32 = 52;
     pub const NEWTON_ITERATIONS: u32 = 53;
+    pub const CONTACT: u32 = 54;
 }
 
 /// Boolean value references.
@@ -76,6 +81,7 @@ static UNITS: &[UnitDefinition] = &[
     UnitDefinition::new("J", BaseUnit::ONE.kg(1).m(2).s(-2)),
     UnitDefinition::new("s", BaseUnit::ONE.s(1)),
     UnitDefinition::new("1/s", BaseUnit::ONE.s(-1)),
+    UnitDefinition::new("N.s/m", BaseUnit::ONE.kg(1).s(-1)),
 ];
 
 /// Everything the stationary state depends on.
@@ -110,6 +116,7 @@ const fn with_hub_inputs() -> [u32; 16] {
 }
 
 static DEPENDS_STATIONARY: [u32; 14] = STATIONARY;
+static DEPENDS_CONTACT: [u32; 5] = [r::LOAD, r::K_CONTACT, i::CONTACT, r::ROAD_Z, r::BASE_FZ];
 static DEPENDS_STATIONARY_AND_HUB: [u32; 16] = with_hub_inputs();
 
 const fn param(name: &'static str, vr: u32, unit: &'static str, start: f64, min: f64, max: f64) -> Var {
@@ -135,8 +142,9 @@ static VARIABLES: &[Var] = &[
     param("load", r::LOAD, "N", 2452.5, 0.0, 1e8)
         .description("Vehicle load: stationary vertical force at the base (the paper's 250 kg)"),
     // Damping and time integration.
-    param("alphaM", r::ALPHA_M, "1/s", 0.0, 0.0, 1e6).description("Rayleigh damping, mass-proportional coefficient"),
-    param("betaK", r::BETA_K, "s", 0.0, 0.0, 1.0)
+    param("alphaM", r::ALPHA_M, "1/s", 10.0, 0.0, 1e6)
+        .description("Rayleigh damping, mass-proportional coefficient (0 with betaK = 0: the paper's undamped model)"),
+    param("betaK", r::BETA_K, "s", 2e-5, 0.0, 1.0)
         .description("Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)"),
     param("newmarkBeta", r::NEWMARK_BETA, "1", 0.25, 0.0, 1.0)
         .description("Newmark beta (integrator = 1); unconditionally stable for 2 beta >= gamma >= 1/2"),
@@ -145,6 +153,15 @@ static VARIABLES: &[Var] = &[
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
     param("rhoInf", r::RHO_INF, "1", 0.9, 0.0, 1.0)
         .description("High-frequency spectral radius of generalised-alpha (integrator = 2)"),
+    // Road contact (contact = 2).
+    Var::integer("contact", i::CONTACT, C::Parameter, V::Fixed)
+        .start_integer(1)
+        .min_integer(1)
+        .max_integer(2)
+        .description("Base condition: 1 prescribed base force (baseFx, baseFz; the paper's), 2 road (contact spring and damper on roadZ; cannot pull)"),
+    param("kContact", r::K_CONTACT, "N/m", 2e6, 0.0, 1e12)
+        .description("Road contact stiffness between the base node and the road (contact = 2; > 0)"),
+    param("cContact", r::C_CONTACT, "N.s/m", 50.0, 0.0, 1e9).description("Road contact damping (contact = 2)"),
     Var::integer("nodes", i::NODES, C::Parameter, V::Fixed)
         .start_integer(128)
         .min_integer(8)
@@ -181,6 +198,10 @@ static VARIABLES: &[Var] = &[
         .unit("m")
         .start(0.0)
         .description("Wheel-centre displacement from its stationary position, z (up)"),
+    Var::real("roadZ", r::ROAD_Z, C::Input, V::Continuous)
+        .unit("m")
+        .start(0.0)
+        .description("Road height under the contact point relative to its stationary level (contact = 2)"),
     // Outputs.
     Var::real("hubFx", r::HUB_FX, C::Output, V::Continuous)
         .unit("N")
@@ -209,6 +230,11 @@ static VARIABLES: &[Var] = &[
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Mechanical energy of the vibration about the stationary state"),
+    Var::real("contactForce", r::CONTACT_FORCE, C::Output, V::Continuous)
+        .unit("N")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_CONTACT)
+        .description("Vertical contact force on the base: road contact force (>= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1"),
     // Calculated parameters of the stationary state.
     Var::real("staticBaseU", r::STATIC_BASE_U, C::CalculatedParameter, V::Fixed)
         .unit("m")

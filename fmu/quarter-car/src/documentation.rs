@@ -1,0 +1,24 @@
+//! The prose of the QuarterCar FMU's `documentation/index.html`.
+
+/// An HTML fragment.
+pub const PROSE: &str = r#"
+<h2>What the model is</h2>
+<p>A quarter car about its static equilibrium, the usual co-simulation partner of the RingTire
+tyre: the body share of one corner (<code>ms</code>) on the suspension spring and damper
+(<code>ks</code>, <code>cs</code>) above the unsprung mass (<code>mu</code>: wheel and axle, without the
+tyre ring, which RingTire carries), driven by the tyre's vertical force on the wheel centre:</p>
+<pre>
+ms zs'' + cs (zs' - zu') + ks (zs - zu) = 0
+mu zu'' + cs (zu' - zs') + ks (zu - zs) = hubFz - (ms + mu) g
+</pre>
+<p><code>bodyZ</code> = zs and <code>hubZ</code> = zu are displacements from static equilibrium, where
+<code>hubFz</code> = (ms + mu) g (the calculated parameter <code>staticHubFz</code>; with the defaults,
+250 kg, it equals RingTire's default <code>load</code>).</p>
+<h2>Coupling with RingTire</h2>
+<p>Connect RingTire.<code>hubFz</code> to QuarterCar.<code>hubFz</code> and QuarterCar.<code>hubZ</code> to
+RingTire.<code>hubZ</code>. Neither output depends directly on the other model's output (the value set
+before <code>fmi2DoStep(t, h)</code> is reached at <code>t + h</code>, interpolated linearly from the
+previous one), so the loop has no algebraic part and any master (Jacobi or Gauss-Seidel) can run it.
+The integrator is the trapezoidal rule (unconditionally stable), with internal steps of at most
+<code>maxStep</code>.</p>
+"#;

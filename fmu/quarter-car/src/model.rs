@@ -1,0 +1,127 @@
+//! QuarterCar as an FMI 2.0 Co-Simulation model.
+
+use std::sync::Arc;
+
+use fmi2_cs::bytes::{ByteReader, ByteWriter};
+use fmi2_cs::{Context, Model, ModelDescription, ModelError, Store};
+use ringtire::dynamics::{Inputs, Integrator, IntegratorState, Method, QuarterCar, QuarterCarParams};
+
+use crate::variables::{DESCRIPTION, real as r};
+
+fn params(v: &Store) -> QuarterCarParams {
+    QuarterCarParams { ms: v.real(r::MS), mu: v.real(r::MU), ks: v.real(r::KS), cs: v.real(r::CS), g: v.real(r::G) }
+}
+
+fn inputs(v: &Store) -> Inputs {
+    Inputs { hub_force_z: v.real(r::HUB_FZ), ..Inputs::default() }
+}
+
+fn error(e: ringtire::Error) -> ModelError {
+    ModelError::error(e.to_string())
+}
+
+/// The QuarterCar FMU model.
+#[derive(Clone, Default)]
+pub struct QuarterCarModel {
+    integrator: Option<Integrator<QuarterCar>>,
+}
+
+impl QuarterCarModel {
+    fn start(v: &Store, time: f64) -> Result<Integrator<QuarterCar>, ModelError> {
+        let sys = Arc::new(QuarterCar::new(params(v)).map_err(error)?);
+        Integrator::new(sys, Method::default(), v.real(r::MAX_STEP), inputs(v), time).map_err(error)
+    }
+
+    fn publish(it: &Integrator<QuarterCar>, v: &mut Store) {
+        let out = it.outputs();
+        v.set_real(r::HUB_Z, out.hub_z);
+        v.set_real(r::BODY_Z, out.body_z);
+        v.set_real(r::BODY_ACC, out.body_acc);
+        v.set_real(r::SUSPENSION_TRAVEL, out.hub_z - out.body_z);
+        v.set_real(r::STATIC_HUB_FZ, it.system().params.static_hub_force());
+    }
+}
+
+impl Model for QuarterCarModel {
+    fn description() -> &'static ModelDescription {
+        &DESCRIPTION
+    }
+
+    fn new() -> Self {
+        QuarterCarModel::default()
+    }
+
+    fn exit_initialization_mode(&mut self, v: &mut Store, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let it = Self::start(v, ctx.time())?;
+        Self::publish(&it, v);
+        self.integrator = Some(it);
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, v: &mut Store, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        match &self.integrator {
+            Some(it) => Self::publish(it, v),
+            // Initialization Mode: at rest in static equilibrium for the current parameters.
+            None => Self::publish(&Self::start(v, ctx.time())?, v),
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, v: &mut Store, _t: f64, h: f64, _ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let it = self.integrator.as_mut().ok_or_else(|| ModelError::error("model not initialised"))?;
+        it.advance(h, &inputs(v)).map_err(error)?;
+        Self::publish(it, v);
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<u8>) {
+        let mut w = ByteWriter::new(out);
+        let Some(it) = &self.integrator else {
+            w.u8(0);
+            return;
+        };
+        let s = it.state();
+        w.u8(1).f64(s.time);
+        for x in s.inputs.to_array().into_iter().chain(s.rates.to_array()) {
+            w.f64(x);
+        }
+        w.u8(s.mode).f64s(&s.steps).f64s(&s.u).f64s(&s.v).f64s(&s.a);
+    }
+
+    fn restore_state(v: &Store, bytes: &[u8], _ctx: &mut Context<'_>) -> Result<Self, ModelError> {
+        let bad = |what: String| ModelError::error(format!("QuarterCar state payload: {what}"));
+        let mut r = ByteReader::new(bytes);
+        match r.u8("flag").map_err(bad)? {
+            0 => {
+                r.finish().map_err(bad)?;
+                return Ok(QuarterCarModel::default());
+            }
+            1 => {}
+            f => return Err(bad(format!("unknown flag {f}"))),
+        }
+        let time = r.f64("time").map_err(bad)?;
+        let mut signals = [0.0; 12];
+        for x in signals.iter_mut() {
+            *x = r.f64("inputs").map_err(bad)?;
+        }
+        let mode = r.u8("mode").map_err(bad)?;
+        let steps = r.f64s("step sizes", None, 64).map_err(bad)?;
+        let u = r.f64s("u", Some(2), 2).map_err(bad)?;
+        let vel = r.f64s("v", Some(2), 2).map_err(bad)?;
+        let a = r.f64s("a", Some(2), 2).map_err(bad)?;
+        r.finish().map_err(bad)?;
+        let mut it = Self::start(v, time)?;
+        it.restore(&IntegratorState {
+            time,
+            u,
+            v: vel,
+            a,
+            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
+            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
+            mode,
+            steps,
+        })
+        .map_err(error)?;
+        Ok(QuarterCarModel { integrator: Some(it) })
+    }
+}

@@ -1,0 +1,97 @@
+//! The QuarterCar variable table: the one source of truth for its model description.
+
+use fmi2_cs::{
+    BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
+    UnitDefinition, Variability as V,
+};
+
+/// Real value references.
+pub mod real {
+    pub const MS: u32 = 0;
+    pub const MU: u32 = 1;
+    pub const KS: u32 = 2;
+    pub const CS: u32 = 3;
+    pub const G: u32 = 4;
+    pub const MAX_STEP: u32 = 5;
+    pub const HUB_FZ: u32 = 10;
+    pub const HUB_Z: u32 = 20;
+    pub const BODY_Z: u32 = 21;
+    pub const BODY_ACC: u32 = 22;
+    pub const SUSPENSION_TRAVEL: u32 = 23;
+    pub const STATIC_HUB_FZ: u32 = 30;
+}
+
+use real as r;
+
+static UNITS: &[UnitDefinition] = &[
+    UnitDefinition::new("kg", BaseUnit::ONE.kg(1)),
+    UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2)),
+    UnitDefinition::new("N.s/m", BaseUnit::ONE.kg(1).s(-1)),
+    UnitDefinition::new("m/s2", BaseUnit::ONE.m(1).s(-2)),
+    UnitDefinition::new("s", BaseUnit::ONE.s(1)),
+    UnitDefinition::new("N", BaseUnit::ONE.kg(1).m(1).s(-2)),
+    UnitDefinition::new("m", BaseUnit::ONE.m(1)),
+];
+
+const fn param(name: &'static str, vr: u32, unit: &'static str, start: f64, min: f64, max: f64) -> Var {
+    Var::real(name, vr, C::Parameter, V::Fixed).unit(unit).start(start).min(min).max(max)
+}
+
+static MASSES_AND_GRAVITY: [u32; 3] = [r::MS, r::MU, r::G];
+
+static VARIABLES: &[Var] = &[
+    param("ms", r::MS, "kg", 210.0, 1e-3, 1e6).description("Sprung mass (body share of this corner)"),
+    param("mu", r::MU, "kg", 40.0, 1e-3, 1e6).description("Unsprung mass (wheel and axle, without the tyre ring)"),
+    param("ks", r::KS, "N/m", 16000.0, 0.0, 1e9).description("Suspension stiffness"),
+    param("cs", r::CS, "N.s/m", 1000.0, 0.0, 1e8).description("Suspension damping"),
+    param("g", r::G, "m/s2", 9.81, 0.0, 100.0).description("Gravity"),
+    param("maxStep", r::MAX_STEP, "s", 1e-4, 1e-9, 1.0)
+        .description("Largest internal time step; a communication step is split into equal sub-steps"),
+    // The value set before fmi2DoStep(t, h) is reached at t + h (linear from the previous one).
+    Var::real("hubFz", r::HUB_FZ, C::Input, V::Continuous)
+        .unit("N")
+        .start(2452.5)
+        .description("Vertical force of the tyre on the wheel centre (up); (ms + mu) g at static equilibrium"),
+    Var::real("hubZ", r::HUB_Z, C::Output, V::Continuous)
+        .unit("m")
+        .depends_on(&[])
+        .initially_depends_on(&[])
+        .description("Wheel-centre displacement from static equilibrium (up); no direct dependence on hubFz"),
+    Var::real("bodyZ", r::BODY_Z, C::Output, V::Continuous)
+        .unit("m")
+        .depends_on(&[])
+        .initially_depends_on(&[])
+        .description("Body displacement from static equilibrium (up)"),
+    Var::real("bodyAcc", r::BODY_ACC, C::Output, V::Continuous)
+        .unit("m/s2")
+        .depends_on(&[])
+        .initially_depends_on(&[])
+        .description("Body acceleration (up)"),
+    Var::real("suspensionTravel", r::SUSPENSION_TRAVEL, C::Output, V::Continuous)
+        .unit("m")
+        .depends_on(&[])
+        .initially_depends_on(&[])
+        .description("Suspension compression from static equilibrium, hubZ - bodyZ"),
+    Var::real("staticHubFz", r::STATIC_HUB_FZ, C::CalculatedParameter, V::Fixed)
+        .unit("N")
+        .initially_depends_on(&MASSES_AND_GRAVITY)
+        .description("Wheel-centre force at static equilibrium, (ms + mu) g: the tyre's load"),
+];
+
+/// The QuarterCar model description.
+pub static DESCRIPTION: ModelDescription = ModelDescription::new("QuarterCar", "QuarterCar", VARIABLES)
+    .description(
+        "Quarter car (sprung and unsprung mass, suspension spring and damper) driven by the tyre's wheel-centre force",
+    )
+    .author("RingTire developers")
+    .version(env!("CARGO_PKG_VERSION"))
+    .license("MIT OR Apache-2.0")
+    .generation_tool(concat!("RingTire ", env!("CARGO_PKG_VERSION"), " (fmi2-cs)"))
+    .units(UNITS)
+    .default_experiment(DefaultExperiment {
+        start_time: Some(0.0),
+        stop_time: Some(1.0),
+        tolerance: None,
+        step_size: Some(1e-4),
+    })
+    .capabilities(CoSimulationCapabilities::DEFAULT);

@@ -1,0 +1,162 @@
+//! The tyre on a road under a quarter car: the monolithic reference (ring + quarter car as one
+//! system) against a co-simulation of the separate systems, static equilibrium, coupled modes
+//! and lift-off. Run with `cargo test --release`.
+
+use std::sync::Arc;
+
+use faer::Mat;
+use ringtire::dynamics::{
+    Contact, Inputs, Integrator, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams, Rayleigh,
+    RingQuarterCar,
+};
+use ringtire::road::RoadProfile;
+use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
+
+const DAMPING: Rayleigh = Rayleigh { alpha_m: 10.0, beta_k: 2e-5 };
+const CONTACT: Contact = Contact { stiffness: 2e6, damping: 50.0 };
+
+fn tyre() -> LinearRing {
+    let ring = Ring::new(RingParams::paper_load_case(), Scheme::Staggered).unwrap();
+    let st = ring.stationary(&NewtonOptions::default()).unwrap();
+    LinearRing::new(ring.linearise(&st), DAMPING).unwrap().with_contact(CONTACT).unwrap()
+}
+
+fn coupled() -> Arc<RingQuarterCar> {
+    Arc::new(RingQuarterCar::new(Arc::new(tyre()), QuarterCarParams::default()).unwrap())
+}
+
+fn speed() -> f64 {
+    let p = RingParams::paper_load_case();
+    p.Omega * p.R
+}
+
+fn bump(height: f64) -> RoadProfile {
+    RoadProfile::Bump { height, length: 0.2, start: 1.0 }
+}
+
+fn peak(x: impl Iterator<Item = f64>) -> f64 {
+    x.fold(0.0, |m, v| m.max(v.abs()))
+}
+
+#[test]
+fn on_a_flat_road_the_car_stays_at_rest() {
+    let sys = coupled();
+    let run = sys.run_on_road(&RoadProfile::Flat, speed(), 1.0, 1e-4, Method::default()).unwrap();
+    let load = 2452.5;
+    for o in &run.outputs {
+        assert!(o.hub_z.abs() <= 1e-12 && o.body_z.abs() <= 1e-12, "drift {} {}", o.hub_z, o.body_z);
+        assert!((o.hub_fz - load).abs() <= 1e-9 * load);
+        assert!((o.contact_force - load).abs() <= 1e-9 * load);
+    }
+}
+
+/// A Jacobi co-simulation of the separate ring and quarter-car systems (the FMUs' input
+/// convention: each value set for a step is reached at its end), step h, over the bump.
+fn jacobi(h: f64, duration: f64, road: &RoadProfile) -> (Vec<f64>, Vec<f64>) {
+    let ring = Arc::new(tyre());
+    let car = Arc::new(QuarterCar::new(QuarterCarParams::default()).unwrap());
+    let mut tyre_it = Integrator::new(ring, Method::default(), 1e-4, Inputs::default(), 0.0).unwrap();
+    let at_rest = Inputs { hub_force_z: 2452.5, ..Inputs::default() };
+    let mut car_it = Integrator::new(car, Method::default(), 1e-4, at_rest, 0.0).unwrap();
+    let steps = (duration / h).round() as usize;
+    let (mut fz, mut acc) = (Vec::new(), Vec::new());
+    for k in 0..steps {
+        let t1 = (k + 1) as f64 * h;
+        let (hub_fz, hub_z) = (tyre_it.outputs().hub_fz, car_it.outputs().hub_z);
+        tyre_it.advance(h, &Inputs { road_z: road.height_at(speed() * t1), hub_z, ..Inputs::default() }).unwrap();
+        car_it.advance(h, &Inputs { hub_force_z: hub_fz, ..Inputs::default() }).unwrap();
+        fz.push(tyre_it.outputs().hub_fz - 2452.5);
+        acc.push(car_it.outputs().body_acc);
+    }
+    (fz, acc)
+}
+
+#[test]
+fn co_simulation_converges_to_the_monolithic_reference() {
+    let road = bump(0.01);
+    let sys = coupled();
+    let mut errors = Vec::new();
+    for h in [1e-4, 5e-5] {
+        let reference = sys.run_on_road(&road, speed(), 0.3, h, Method::default()).unwrap();
+        let (ref_fz, ref_acc) = (
+            peak(reference.outputs.iter().map(|o| o.hub_fz - 2452.5)),
+            peak(reference.outputs.iter().map(|o| o.body_acc)),
+        );
+        let (fz, acc) = jacobi(h, 0.3, &road);
+        let (e_fz, e_acc) = (peak(fz.into_iter()) / ref_fz - 1.0, peak(acc.into_iter()) / ref_acc - 1.0);
+        println!(
+            "h = {h:e}: peak hub force {ref_fz:.2} N, body acceleration {ref_acc:.4} m/s2; co-simulation errors {:.3}%, {:.3}%",
+            100.0 * e_fz,
+            100.0 * e_acc
+        );
+        assert!(e_fz.abs() < 0.02 && e_acc.abs() < 0.02);
+        errors.push((e_fz.abs(), e_acc.abs()));
+    }
+    // First order in the coupling delay: halving the step about halves the error.
+    assert!(errors[1].0 < 0.7 * errors[0].0 && errors[1].1 < 0.7 * errors[0].1, "{errors:?}");
+}
+
+#[test]
+fn coupled_modes_match_a_dense_eigen_solve() {
+    let sys = coupled();
+    let lambdas = sys.eigenvalues(2).unwrap();
+    // Dense oracle: lambda of (lambda^2 M + lambda C + K) u = 0 with the contact closed, from the
+    // first-order form [[0, I], [-M^-1 K, -M^-1 C]] built by applying the operators to unit vectors.
+    let n = sys.dim();
+    let mass = sys.mass().to_vec();
+    let column = |f: &dyn Fn(&[f64], &mut [f64]), j: usize| {
+        let mut e = vec![0.0; n];
+        e[j] = 1.0;
+        let mut y = vec![0.0; n];
+        f(&e, &mut y);
+        y
+    };
+    let k_cols: Vec<Vec<f64>> = (0..n).map(|j| column(&|x, y| sys.stiffness_mul_add(1, 1.0, x, y), j)).collect();
+    let c_cols: Vec<Vec<f64>> = (0..n).map(|j| column(&|x, y| sys.damping_mul_add(1, 1.0, x, y), j)).collect();
+    // Mass-scaled, with the velocity in units of w0 (well conditioned for the lowest modes).
+    let w0 = 2.0 * std::f64::consts::PI * 10.0;
+    let sq: Vec<f64> = mass.iter().map(|m| m.sqrt()).collect();
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => {
+            if j - n == i {
+                w0
+            } else {
+                0.0
+            }
+        }
+        (false, true) => -k_cols[j][i - n] / (sq[i - n] * sq[j]) / w0,
+        (false, false) => -c_cols[j - n][i - n] / (sq[i - n] * sq[j - n]),
+    });
+    let mut dense: Vec<faer::c64> = a.eigenvalues().unwrap().into_iter().filter(|l| l.im > 0.0).collect();
+    dense.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
+    for (l, d) in lambdas.iter().zip(&dense) {
+        println!(
+            "coupled mode {:.4} Hz, damping ratio {:.4} (dense {:.4} Hz)",
+            l.norm() / std::f64::consts::TAU,
+            -l.re / l.norm(),
+            d.norm() / std::f64::consts::TAU
+        );
+        assert!((l - d).norm() <= 1e-6 * d.norm(), "{l} vs {d}");
+    }
+    // Body mode near the quarter car's ride frequency, wheel hop near the unsprung mass on the
+    // tyre's vertical stiffness.
+    assert!((1.0..2.0).contains(&(lambdas[0].norm() / std::f64::consts::TAU)));
+    assert!((10.0..30.0).contains(&(lambdas[1].norm() / std::f64::consts::TAU)));
+}
+
+#[test]
+fn the_tyre_lifts_off_a_large_bump_and_lands_again() {
+    let sys = coupled();
+    let run = sys.run_on_road(&bump(0.04), speed(), 1.0, 1e-4, Method::default()).unwrap();
+    let f: Vec<f64> = run.outputs.iter().map(|o| o.contact_force).collect();
+    assert!(f.iter().all(|&x| x >= 0.0), "the contact never pulls");
+    let airborne: Vec<usize> = (0..f.len()).filter(|&k| f[k] == 0.0).collect();
+    assert!(airborne.len() > 100, "airborne for {} steps", airborne.len());
+    let (first, last) = (airborne[0], *airborne.last().unwrap());
+    println!("airborne from {:.4} s to {:.4} s ({} steps)", run.time[first], run.time[last], airborne.len());
+    // After touchdown the contact carries load again and the car settles back.
+    assert!(f[last + 1..].iter().any(|&x| x > 0.5 * 2452.5));
+    let end = run.outputs.last().unwrap();
+    assert!(end.hub_fz.is_finite() && (end.contact_force - 2452.5).abs() < 0.2 * 2452.5, "{end:?}");
+}
