@@ -10,6 +10,7 @@
 //! This crate is the physics only: it knows nothing of FMI.
 
 pub mod ad;
+pub mod analysis;
 pub mod arnoldi;
 pub mod dynamics;
 pub mod error;

@@ -160,3 +160,9 @@ fn the_tyre_lifts_off_a_large_bump_and_lands_again() {
     let end = run.outputs.last().unwrap();
     assert!(end.hub_fz.is_finite() && (end.contact_force - 2452.5).abs() < 0.2 * 2452.5, "{end:?}");
 }
+
+#[test]
+fn a_road_outside_the_linear_range_stops_the_reference_with_an_error() {
+    let e = coupled().run_on_road(&bump(0.3), speed(), 0.2, 1e-4, Method::default()).unwrap_err();
+    assert!(e.to_string().contains("exceeds R/2"), "{e}");
+}

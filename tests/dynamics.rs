@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use faer::c64;
-use ringtire::dynamics::{Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
 
 fn system(params: RingParams, rayleigh: Rayleigh) -> Arc<LinearRing> {
@@ -277,7 +277,17 @@ fn a_restored_state_reproduces_a_run_with_jittered_step_sizes_bit_for_bit() {
     };
     let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     drive(&mut a, 0, 20);
-    let saved = a.state().clone();
+    // Through the byte encoding.
+    let mut bytes = Vec::new();
+    a.state().encode(&mut bytes);
+    let saved = IntegratorState::decode(&bytes, sys.dim()).unwrap();
+    assert_eq!(&saved, a.state());
+    assert!(
+        IntegratorState::decode(&bytes[..bytes.len() - 1], sys.dim()).unwrap_err().to_string().contains("truncated")
+    );
+    assert!(IntegratorState::decode(&bytes, sys.dim() - 3).is_err());
+    bytes.push(0);
+    assert!(IntegratorState::decode(&bytes, sys.dim()).unwrap_err().to_string().contains("trailing"));
     let tail = drive(&mut a, 20, 60);
     // A fresh integrator (empty factorisation cache) continues from the saved state.
     let mut b = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();

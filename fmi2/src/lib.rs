@@ -60,7 +60,6 @@
 
 #[doc(hidden)]
 pub mod abi;
-pub mod bytes;
 pub mod description;
 mod export;
 mod instance;

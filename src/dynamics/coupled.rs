@@ -12,10 +12,9 @@ use faer::c64;
 use faer::sparse::linalg::lu::SymbolicLu;
 
 use crate::arnoldi::largest_eigenpairs;
-use crate::dynamics::ring::{CLOSED, OPEN};
-use crate::dynamics::{Inputs, IntegratorState, LinearRing, LinearSystem, QuarterCarParams, Solve};
+use crate::dynamics::ring::CLOSED;
+use crate::dynamics::{Contact, Inputs, IntegratorState, LinearRing, LinearSystem, QuarterCarParams, Solve};
 use crate::error::{Error, Result};
-use crate::ring::frame;
 use crate::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
 
 /// Outputs of the coupled system.
@@ -117,22 +116,11 @@ impl RingQuarterCar {
 
     /// Contact spring and damper (nodal) in configuration `mode`.
     fn contact_terms(&self, mode: u8) -> (f64, f64) {
-        match (self.ring.contact, mode) {
-            (Some(c), CLOSED) => (c.stiffness, c.damping),
-            _ => (0.0, 0.0),
-        }
+        Contact::terms(self.ring.contact, mode)
     }
 
-    fn base_up(u: &[f64]) -> f64 {
-        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
-        u[0] * er[1] + u[1] * et[1]
-    }
-
-    fn contact_force_unclipped(&self, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
-        let c = self.ring.contact.expect("coupled system has a contact");
-        let d = inputs.road_z - Self::base_up(u);
-        let d_rate = rates.road_z - Self::base_up(v);
-        self.ring.load + c.stiffness * d + c.damping * d_rate
+    fn contact(&self) -> Contact {
+        self.ring.contact.expect("the coupled system has a road contact (checked in new)")
     }
 
     /// The `count` lowest eigenvalues lambda (Im > 0, rad/s) with the contact closed, by
@@ -190,10 +178,8 @@ impl LinearSystem for RingQuarterCar {
 
     fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]) {
         let ring = &self.ring;
-        let c = ring.contact.expect("coupled system has a contact");
         let up = ring.base_unit[1];
-        let f_up = inputs.base_fz
-            + if mode == CLOSED { c.stiffness * inputs.road_z + c.damping * rates.road_z } else { -ring.load };
+        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load, inputs, rates);
         for k in 0..2 {
             y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * ring.base_unit[0][k]);
         }
@@ -211,12 +197,18 @@ impl LinearSystem for RingQuarterCar {
     }
 
     fn initial_mode(&self, inputs: &Inputs) -> u8 {
-        let c = self.ring.contact.expect("coupled system has a contact");
-        if self.ring.load + c.stiffness * inputs.road_z > 0.0 { CLOSED } else { OPEN }
+        self.contact().initial_mode(self.ring.load, inputs)
     }
 
     fn mode_for(&self, _mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
-        if self.contact_force_unclipped(u, v, inputs, rates) > 0.0 { CLOSED } else { OPEN }
+        self.contact().mode_for(self.ring.load, u, v, inputs, rates)
+    }
+
+    /// The ring's deformation (without its rigid translation by the wheel centre zu) must stay
+    /// within R/2, as for the ring alone.
+    fn check_state(&self, u: &[f64], inputs: &Inputs) -> Result<()> {
+        let n = self.n_ring;
+        self.ring.check_state(&u[..n], &Inputs { hub_z: u[n + 1], ..*inputs })
     }
 
     fn outputs(&self, st: &IntegratorState) -> CoupledOutputs {
@@ -229,7 +221,7 @@ impl LinearSystem for RingQuarterCar {
         let hub_fz =
             ring.hub_static[1] + dot(&ring.g[1], u) + bk * dot(&ring.g[1], v) - ring.s_hub[1][1] * (zu + bk * vzu);
         let contact_force = if st.mode == CLOSED {
-            self.contact_force_unclipped(&st.u, &st.v, &st.inputs, &st.rates).max(0.0)
+            self.contact().force(ring.load, &st.u, &st.v, &st.inputs, &st.rates).max(0.0)
         } else {
             0.0
         };

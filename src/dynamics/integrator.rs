@@ -95,6 +95,75 @@ pub struct IntegratorState {
     pub steps: Vec<f64>,
 }
 
+impl IntegratorState {
+    /// Appends the state as little-endian bytes (bit patterns preserved): time, inputs, rates,
+    /// configuration, step sizes, then u, v, a.
+    pub fn encode(&self, out: &mut Vec<u8>) {
+        let mut f = |x: f64| out.extend_from_slice(&x.to_le_bytes());
+        f(self.time);
+        for x in self.inputs.to_array().into_iter().chain(self.rates.to_array()) {
+            f(x);
+        }
+        out.push(self.mode);
+        for list in [&self.steps, &self.u, &self.v, &self.a] {
+            out.extend_from_slice(&(list.len() as u64).to_le_bytes());
+            for &x in list.iter() {
+                out.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+    }
+
+    /// The inverse of [`IntegratorState::encode`] for a system of `dim` unknowns; every byte must
+    /// be used.
+    pub fn decode(bytes: &[u8], dim: usize) -> Result<Self> {
+        let mut pos = 0usize;
+        let mut take = |n: usize, what: &str| -> Result<&[u8]> {
+            let end = pos.checked_add(n).filter(|&e| e <= bytes.len()).ok_or_else(|| {
+                Error::Invalid(format!(
+                    "integrator state truncated while reading {what} (at byte {pos} of {})",
+                    bytes.len()
+                ))
+            })?;
+            let s = &bytes[pos..end];
+            pos = end;
+            Ok(s)
+        };
+        let mut f64_at =
+            |what: &str| -> Result<f64> { Ok(f64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes"))) };
+        let time = f64_at("time")?;
+        let mut signals = [0.0; 12];
+        for x in signals.iter_mut() {
+            *x = f64_at("inputs")?;
+        }
+        let mode = take(1, "configuration")?[0];
+        let mut list = |what: &str, expected: Option<usize>, max: usize| -> Result<Vec<f64>> {
+            let n = u64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes"));
+            if n > max as u64 || expected.is_some_and(|e| n != e as u64) {
+                return Err(Error::Invalid(format!(
+                    "integrator state: {n} values of {what} saved, {} expected",
+                    expected.unwrap_or(max)
+                )));
+            }
+            (0..n).map(|_| Ok(f64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes")))).collect()
+        };
+        let steps = list("step sizes", None, CACHE_SIZE)?;
+        let (u, v, a) = (list("u", Some(dim), dim)?, list("v", Some(dim), dim)?, list("a", Some(dim), dim)?);
+        if pos != bytes.len() {
+            return Err(Error::Invalid(format!("integrator state: {} trailing bytes", bytes.len() - pos)));
+        }
+        Ok(IntegratorState {
+            time,
+            u,
+            v,
+            a,
+            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
+            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
+            mode,
+            steps,
+        })
+    }
+}
+
 /// Advances a [`LinearSystem`] in time.
 ///
 /// Cloning is cheap: the state vectors are copied, the system and the cached factorisations are

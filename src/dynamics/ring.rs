@@ -69,6 +69,47 @@ impl Contact {
 pub(crate) const OPEN: u8 = 0;
 pub(crate) const CLOSED: u8 = 1;
 
+impl Contact {
+    /// Vertical displacement (up) of the base node from a state whose first two unknowns are
+    /// the base node's (u, w): u_R(0) points down, u_theta(0) is horizontal.
+    pub(crate) fn base_up(u: &[f64]) -> f64 {
+        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
+        u[0] * er[1] + u[1] * et[1]
+    }
+
+    /// The contact force load + k d + c d' (not clipped at zero), d = road - base.
+    pub(crate) fn force(&self, load: f64, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
+        let d = inputs.road_z - Self::base_up(u);
+        let d_rate = rates.road_z - Self::base_up(v);
+        load + self.stiffness * d + self.damping * d_rate
+    }
+
+    /// The configuration a state calls for: closed while the contact pushes.
+    pub(crate) fn mode_for(&self, load: f64, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
+        if self.force(load, u, v, inputs, rates) > 0.0 { CLOSED } else { OPEN }
+    }
+
+    /// The configuration at rest (u = v = 0).
+    pub(crate) fn initial_mode(&self, load: f64, inputs: &Inputs) -> u8 {
+        if load + self.stiffness * inputs.road_z > 0.0 { CLOSED } else { OPEN }
+    }
+
+    /// The part of the upward base force that is not proportional to the base motion (which the
+    /// contact spring and damper add to K and C while closed): the road moving the spring's far
+    /// end (closed), or the stationary load released (open).
+    pub(crate) fn input_force(&self, mode: u8, load: f64, inputs: &Inputs, rates: &Inputs) -> f64 {
+        if mode == CLOSED { self.stiffness * inputs.road_z + self.damping * rates.road_z } else { -load }
+    }
+
+    /// Contact spring and damper (N/m, N s/m) in configuration `mode`.
+    pub(crate) fn terms(contact: Option<Contact>, mode: u8) -> (f64, f64) {
+        match (contact, mode) {
+            (Some(c), CLOSED) => (c.stiffness, c.damping),
+            _ => (0.0, 0.0),
+        }
+    }
+}
+
 /// Outputs computed from the state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outputs {
@@ -188,26 +229,10 @@ impl LinearRing {
         Ok(self)
     }
 
-    /// Vertical displacement of the base node (up), m, from the perturbation u.
-    fn base_up(&self, u: &[f64]) -> f64 {
-        // u_R(0) points down, u_theta(0) is horizontal.
-        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
-        u[0] * er[1] + u[1] * et[1]
-    }
-
-    /// The road contact force (unclipped) for a state and road input.
-    fn contact_force_unclipped(&self, c: &Contact, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
-        let d = inputs.road_z - self.base_up(u);
-        let d_rate = rates.road_z - self.base_up(v);
-        self.load + c.stiffness * d + c.damping * d_rate
-    }
-
     /// The contact spring and damper per unit length at the base node's radial row, or zero.
     fn contact_terms(&self, mode: u8) -> (f64, f64) {
-        match (self.contact, mode) {
-            (Some(c), CLOSED) => (c.stiffness / self.r_dtheta, c.damping / self.r_dtheta),
-            _ => (0.0, 0.0),
-        }
+        let (k, c) = Contact::terms(self.contact, mode);
+        (k / self.r_dtheta, c / self.r_dtheta)
     }
 
     /// The effective matrix a M + b C + c K in configuration `mode`, on the shared pattern.
@@ -277,24 +302,11 @@ impl LinearSystem for LinearRing {
     }
 
     fn initial_mode(&self, inputs: &Inputs) -> u8 {
-        match self.contact {
-            Some(c) if self.load + c.stiffness * inputs.road_z > 0.0 => CLOSED,
-            Some(_) => OPEN,
-            None => OPEN,
-        }
+        self.contact.map_or(OPEN, |c| c.initial_mode(self.load, inputs))
     }
 
     fn mode_for(&self, mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
-        match self.contact {
-            Some(c) => {
-                if self.contact_force_unclipped(&c, u, v, inputs, rates) > 0.0 {
-                    CLOSED
-                } else {
-                    OPEN
-                }
-            }
-            None => mode,
-        }
+        self.contact.map_or(mode, |c| c.mode_for(self.load, u, v, inputs, rates))
     }
 
     /// The total deformation (stationary plus vibration, without the rigid translation by the
@@ -329,7 +341,7 @@ impl LinearSystem for LinearRing {
         };
         let q = &self.matrices.q_stationary;
         let contact_force = match self.contact {
-            Some(c) if st.mode == CLOSED => self.contact_force_unclipped(&c, u, v, &st.inputs, &st.rates).max(0.0),
+            Some(c) if st.mode == CLOSED => c.force(self.load, u, v, &st.inputs, &st.rates).max(0.0),
             Some(_) => 0.0,
             None => self.load + st.inputs.base_fz,
         };

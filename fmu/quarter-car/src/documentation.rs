@@ -15,10 +15,14 @@ mu zu'' + cs (zu' - zs') + ks (zu - zs) = hubFz - (ms + mu) g
 <code>hubFz</code> = (ms + mu) g (the calculated parameter <code>staticHubFz</code>; with the defaults,
 250 kg, it equals RingTire's default <code>load</code>).</p>
 <h2>Coupling with RingTire</h2>
-<p>Connect RingTire.<code>hubFz</code> to QuarterCar.<code>hubFz</code> and QuarterCar.<code>hubZ</code> to
-RingTire.<code>hubZ</code>. Neither output depends directly on the other model's output (the value set
+<p>Set RingTire's <code>contact</code> = 2 (road contact), feed the road height under the contact point
+to RingTire.<code>roadZ</code>, and connect RingTire.<code>hubFz</code> to QuarterCar.<code>hubFz</code> and
+QuarterCar.<code>hubZ</code> to RingTire.<code>hubZ</code>. Neither output depends directly on the other model's output (the value set
 before <code>fmi2DoStep(t, h)</code> is reached at <code>t + h</code>, interpolated linearly from the
 previous one), so the loop has no algebraic part and any master (Jacobi or Gauss-Seidel) can run it.
+The coupling error is first order in the communication step (about 0.7 % on the peak
+wheel-centre force over a 10 mm bump at 100 rad/s with 1e-4 s Jacobi steps). Keep RingTire's light
+default damping: an undamped tyre ring co-simulated with a one-step coupling delay grows unstable.
 The integrator is the trapezoidal rule (unconditionally stable), with internal steps of at most
 <code>maxStep</code>.</p>
 "#;

@@ -2,7 +2,6 @@
 
 use std::sync::Arc;
 
-use fmi2_cs::bytes::{ByteReader, ByteWriter};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Store};
 use ringtire::dynamics::{Inputs, Integrator, IntegratorState, Method, QuarterCar, QuarterCarParams};
 
@@ -75,53 +74,27 @@ impl Model for QuarterCarModel {
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
-        let mut w = ByteWriter::new(out);
-        let Some(it) = &self.integrator else {
-            w.u8(0);
-            return;
-        };
-        let s = it.state();
-        w.u8(1).f64(s.time);
-        for x in s.inputs.to_array().into_iter().chain(s.rates.to_array()) {
-            w.f64(x);
+        match &self.integrator {
+            None => out.push(0),
+            Some(it) => {
+                out.push(1);
+                it.state().encode(out);
+            }
         }
-        w.u8(s.mode).f64s(&s.steps).f64s(&s.u).f64s(&s.v).f64s(&s.a);
     }
 
     fn restore_state(v: &Store, bytes: &[u8], _ctx: &mut Context<'_>) -> Result<Self, ModelError> {
         let bad = |what: String| ModelError::error(format!("QuarterCar state payload: {what}"));
-        let mut r = ByteReader::new(bytes);
-        match r.u8("flag").map_err(bad)? {
-            0 => {
-                r.finish().map_err(bad)?;
-                return Ok(QuarterCarModel::default());
+        match bytes.split_first() {
+            Some((0, [])) => Ok(QuarterCarModel::default()),
+            Some((1, state)) => {
+                let state = IntegratorState::decode(state, 2).map_err(|e| bad(e.to_string()))?;
+                let mut it = Self::start(v, state.time)?;
+                it.restore(&state).map_err(error)?;
+                Ok(QuarterCarModel { integrator: Some(it) })
             }
-            1 => {}
-            f => return Err(bad(format!("unknown flag {f}"))),
+            Some((f, _)) => Err(bad(format!("unknown flag {f} or trailing bytes"))),
+            None => Err(bad("empty".into())),
         }
-        let time = r.f64("time").map_err(bad)?;
-        let mut signals = [0.0; 12];
-        for x in signals.iter_mut() {
-            *x = r.f64("inputs").map_err(bad)?;
-        }
-        let mode = r.u8("mode").map_err(bad)?;
-        let steps = r.f64s("step sizes", None, 64).map_err(bad)?;
-        let u = r.f64s("u", Some(2), 2).map_err(bad)?;
-        let vel = r.f64s("v", Some(2), 2).map_err(bad)?;
-        let a = r.f64s("a", Some(2), 2).map_err(bad)?;
-        r.finish().map_err(bad)?;
-        let mut it = Self::start(v, time)?;
-        it.restore(&IntegratorState {
-            time,
-            u,
-            v: vel,
-            a,
-            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
-            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
-            mode,
-            steps,
-        })
-        .map_err(error)?;
-        Ok(QuarterCarModel { integrator: Some(it) })
     }
 }

@@ -56,8 +56,12 @@ variable communication steps are cheap.</p>
 <li>Small vibrations about the stationary state (the dynamics are linearised); the stationary state
 itself is geometrically nonlinear. The sidewall springs are linear (displacements small against
 their length); states with displacements above R/2 are rejected.</li>
-<li>Point contact at the base node: <code>baseFx</code>/<code>baseFz</code> are forces, not a road
-profile.</li>
+<li>Point contact at the base node: with <code>contact</code> = 1 (the paper's setting)
+<code>baseFx</code>/<code>baseFz</code> are prescribed forces; with <code>contact</code> = 2 a unilateral
+spring and damper (<code>kContact</code>, <code>cContact</code>) join the base node to the road height
+<code>roadZ</code> (no enveloping of the road by a contact patch: a short obstacle acts at one point).
+The contact force cannot pull: when it would, the tyre lifts off (<code>contactForce</code> = 0) and lands
+again when the base meets the road.</li>
 <li><code>nodes</code> = 128 resolves the modes below 700 Hz within 0.5 %; the default
 <code>maxStep</code> = 1e-4 s gives a period error of (2 &pi; f maxStep)<sup>2</sup>/12, 0.5 % at
 400 Hz. The time step is unconditionally stable (1e-3 s steps stay bounded).</li>

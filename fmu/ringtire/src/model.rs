@@ -3,9 +3,10 @@
 
 use std::sync::Arc;
 
-use fmi2_cs::bytes::{ByteReader, ByteWriter};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
-use ringtire::dynamics::{Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{
+    Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Outputs, Rayleigh,
+};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
 use crate::variables::{DESCRIPTION, boolean as b, integer as i, real as r};
@@ -88,6 +89,16 @@ fn inputs(v: &Store) -> Inputs {
         road_z: v.real(r::ROAD_Z),
         ..Inputs::default()
     }
+}
+
+/// Writes the outputs into the store.
+fn publish(out: &Outputs, v: &mut Store) {
+    v.set_real(r::HUB_FX, out.hub_fx);
+    v.set_real(r::HUB_FZ, out.hub_fz);
+    v.set_real(r::BASE_U, out.base_u);
+    v.set_real(r::BASE_W, out.base_w);
+    v.set_real(r::ENERGY, out.energy);
+    v.set_real(r::CONTACT_FORCE, out.contact_force);
 }
 
 fn error(e: ringtire::Error) -> ModelError {
@@ -182,16 +193,9 @@ impl RingTire {
     }
 
     fn publish_outputs(&self, v: &mut Store) {
-        let out = match &self.integrator {
-            Some(it) => it.outputs(),
-            None => return,
-        };
-        v.set_real(r::HUB_FX, out.hub_fx);
-        v.set_real(r::HUB_FZ, out.hub_fz);
-        v.set_real(r::BASE_U, out.base_u);
-        v.set_real(r::BASE_W, out.base_w);
-        v.set_real(r::ENERGY, out.energy);
-        v.set_real(r::CONTACT_FORCE, out.contact_force);
+        if let Some(it) = &self.integrator {
+            publish(&it.outputs(), v);
+        }
     }
 
     fn start_integrator(
@@ -236,13 +240,7 @@ impl Model for RingTire {
             let p = self.prepare(v, ctx)?;
             let it = self.start_integrator(&p, v, ctx.time())?;
             p.publish_calculated(v);
-            let out = it.outputs();
-            v.set_real(r::HUB_FX, out.hub_fx);
-            v.set_real(r::HUB_FZ, out.hub_fz);
-            v.set_real(r::BASE_U, out.base_u);
-            v.set_real(r::BASE_W, out.base_w);
-            v.set_real(r::ENERGY, out.energy);
-            v.set_real(r::CONTACT_FORCE, out.contact_force);
+            publish(&it.outputs(), v);
             return Ok(());
         }
         // No direct feedthrough: inputs set now act over the next step.
@@ -289,57 +287,31 @@ impl Model for RingTire {
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
-        let mut w = ByteWriter::new(out);
-        let Some(it) = &self.integrator else {
-            w.u8(0);
-            return;
-        };
-        let s = it.state();
-        w.u8(1).f64(s.time);
-        for x in s.inputs.to_array().into_iter().chain(s.rates.to_array()) {
-            w.f64(x);
+        match &self.integrator {
+            None => out.push(0),
+            Some(it) => {
+                out.push(1);
+                it.state().encode(out);
+            }
         }
-        w.u8(s.mode).f64s(&s.steps).f64s(&s.u).f64s(&s.v).f64s(&s.a);
     }
 
     fn restore_state(v: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError> {
         let bad = |what: String| ModelError::error(format!("RingTire state payload: {what}"));
-        let mut r = ByteReader::new(bytes);
         let mut model = RingTire::default();
-        match r.u8("flag").map_err(bad)? {
-            0 => {
-                r.finish().map_err(bad)?;
-                return Ok(model);
+        match bytes.split_first() {
+            Some((0, [])) => Ok(model),
+            Some((1, state)) => {
+                // The matrices are rebuilt from the parameters (deterministic: bit-identical).
+                let p = model.prepare(v, ctx)?;
+                let state = IntegratorState::decode(state, p.sys.dim()).map_err(|e| bad(e.to_string()))?;
+                let mut it = model.start_integrator(&p, v, state.time)?;
+                it.restore(&state).map_err(error)?;
+                model.integrator = Some(it);
+                Ok(model)
             }
-            1 => {}
-            f => return Err(bad(format!("unknown flag {f}"))),
+            Some((f, _)) => Err(bad(format!("unknown flag {f} or trailing bytes"))),
+            None => Err(bad("empty".into())),
         }
-        let time = r.f64("time").map_err(bad)?;
-        let mut signals = [0.0; 12];
-        for x in signals.iter_mut() {
-            *x = r.f64("inputs").map_err(bad)?;
-        }
-        let mode = r.u8("mode").map_err(bad)?;
-        let steps = r.f64s("step sizes", None, 64).map_err(bad)?;
-        let p = model.prepare(v, ctx)?;
-        let n = p.sys.dim();
-        let u = r.f64s("u", Some(n), n).map_err(bad)?;
-        let vel = r.f64s("v", Some(n), n).map_err(bad)?;
-        let a = r.f64s("a", Some(n), n).map_err(bad)?;
-        r.finish().map_err(bad)?;
-        let mut it = model.start_integrator(&p, v, time)?;
-        it.restore(&IntegratorState {
-            time,
-            u,
-            v: vel,
-            a,
-            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
-            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
-            mode,
-            steps,
-        })
-        .map_err(error)?;
-        model.integrator = Some(it);
-        Ok(model)
     }
 }

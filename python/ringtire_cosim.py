@@ -1,0 +1,837 @@
+"""Co-simulation of the RingTire tyre with the QuarterCar suspension (FMI 2.0 Co-Simulation).
+
+The two FMUs of this repository are coupled through the wheel centre::
+
+    road ──roadZ──> RingTire ──hubFz──> QuarterCar
+                       ^                    │
+                       └───────hubZ─────────┘
+
+RingTire runs in road mode (Integer parameter ``contact`` = 2: a contact spring/damper between the
+base node and the road, which cannot pull), QuarterCar is a sprung and an unsprung mass on a
+suspension spring and damper.  This module provides
+
+* paths of the artefacts (located relative to this file) and clear errors when one is missing
+  (:class:`MissingArtefactError`, with the command that builds it);
+* :func:`load_fmu`: the model description, value references and an extracted copy of an FMU;
+* the road signal from the ``ringtire road`` command line (:func:`road_samples`): the *one* source
+  of road heights, also used by the monolithic reference (:func:`monolithic`, ``ringtire coupled``,
+  the same ring and quarter car integrated as one system with the same trapezoidal rule);
+* two co-simulation masters that return the same :class:`History` (time, roadZ, hubFz, hubZ,
+  bodyZ, bodyAcc, contactForce at the communication points t_k = k h):
+
+  - :func:`run_fmpy`: fmpy ``FMU2Slave`` instances stepped by this module, Jacobi or Gauss-Seidel;
+  - :func:`run_libcosim`: libcosim (``libcosimpy``) with its fixed-step (Jacobi) algorithm;
+
+* :func:`matrix_pencil` / :func:`estimate_mode`: modal parameters from a free response.
+
+INPUT TIMING.  Both FMUs take the value of an input set before ``fmi2DoStep(t, h)`` as the value
+at the *end* of the step, t + h, and interpolate linearly from the previous value during the step
+(no output depends directly on an input, so the coupling loop has no algebraic part).  A known
+signal s(t) such as the road is therefore set to s(t + h) before ``doStep(t, h)``: road sample
+k + 1 before the step from t_k.  The coupling signals are only known at t_k (Jacobi) and so lag
+one step behind, which makes the co-simulation first order in h; Gauss-Seidel (car first) gives
+the tyre the exact car.hubZ(t + h) and halves the error.
+
+The monolithic reference uses the same input convention and integrator, so with communication
+step h <= maxStep (1e-4 s, one internal step per communication step) the difference between the
+co-simulation and ``ringtire coupled --dt h`` is the coupling error alone.
+
+Run the examples with ``./scripts/cosim``; the tests are ``tests/python/test_cosim.py``.
+"""
+
+from __future__ import annotations
+
+import atexit
+import csv
+import json
+import math
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+RINGTIRE_FMU = ROOT / "target" / "fmu" / "RingTire.fmu"
+QUARTERCAR_FMU = ROOT / "target" / "fmu" / "QuarterCar.fmu"
+CLI = ROOT / "target" / "release" / "ringtire"
+
+FMU_BUILD = "cd {root} && cargo run -p fmu-build --release"
+CLI_BUILD = "cd {root} && cargo build --release -p ringtire"
+
+#: Columns of a :class:`History` (and of the CSV files): those of ``ringtire coupled --csv``.
+COLUMNS = ("time", "roadZ", "hubFz", "hubZ", "bodyZ", "bodyAcc", "contactForce")
+
+#: RingTire's road mode (Integer parameter ``contact``).
+CONTACT_ROAD = 2
+
+#: The FMU parameter names understood by the monolithic reference, with their CLI flags.
+TYRE_FLAGS = {
+    "E": "--youngs-modulus", "rho": "--density", "R": "--radius", "thickness": "--thickness",
+    "width": "--width", "nu": "--poisson", "kR": "--k-r", "kTheta": "--k-theta",
+    "pressure": "--pressure", "Omega": "--omega", "load": "--load", "nodes": "--nodes",
+    "alphaM": "--alpha-m", "betaK": "--beta-k", "kContact": "--k-contact", "cContact": "--c-contact",
+}
+CAR_FLAGS = {"ms": "--ms", "mu": "--mu", "ks": "--ks", "cs": "--cs", "g": "--gravity"}
+#: Defaults of the quarter car (its model description's start values), for the static load.
+CAR_DEFAULTS = {"ms": 210.0, "mu": 40.0, "g": 9.81}
+
+
+class MissingArtefactError(FileNotFoundError):
+    """An FMU or the command-line tool has not been built (the message says how to build it)."""
+
+
+class CosimError(RuntimeError):
+    """A co-simulation failed (an FMU call returned an error, or libcosim failed a step)."""
+
+
+def require_fmu(path: Path) -> Path:
+    path = Path(path)
+    if not path.is_file():
+        raise MissingArtefactError(
+            f"FMU not found: {path}; build it with `{FMU_BUILD.format(root=ROOT)}`"
+        )
+    return path
+
+
+def require_cli() -> Path:
+    if not CLI.is_file():
+        raise MissingArtefactError(
+            f"ringtire command-line tool not found: {CLI}; build it with `{CLI_BUILD.format(root=ROOT)}`"
+        )
+    return CLI
+
+
+# ------------------------------------------------------------------------------------------------
+# Scenarios
+
+
+@dataclass(frozen=True)
+class Road:
+    """A road of the ``ringtire road`` / ``ringtire coupled`` command line.
+
+    ``kind`` is ``flat``, ``bump`` (a 1 - cos bump of ``bump_height`` over ``bump_length``,
+    starting ``bump_start`` metres down the road) or ``random`` (ISO 8608 class ``road_class``,
+    realisation ``seed``, faded in over ``fade`` metres).  Lengths are in metres along the road,
+    sampled at x = Omega R t.
+    """
+
+    kind: str = "bump"
+    bump_height: float = 0.01
+    bump_length: float = 0.2
+    bump_start: float = 1.0
+    road_class: str = "B"
+    seed: int = 1
+    fade: float = 2.0
+
+    def cli_args(self) -> List[str]:
+        args = ["--road", self.kind]
+        if self.kind == "bump":
+            args += [f"--bump-height={float(self.bump_height)!r}",
+                     f"--bump-length={float(self.bump_length)!r}",
+                     f"--bump-start={float(self.bump_start)!r}"]
+        elif self.kind == "random":
+            args += [f"--road-class={self.road_class}", f"--seed={int(self.seed)}",
+                     f"--fade={float(self.fade)!r}"]
+        elif self.kind != "flat":
+            raise ValueError(f"unknown road kind {self.kind!r} (flat, bump or random)")
+        return args
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A co-simulation scenario: the road, the simulated time and the parameters of both FMUs.
+
+    ``tyre`` and ``car`` map FMU parameter names to values (FMU defaults for the rest; RingTire's
+    ``contact`` is always set to the road mode).  When the car's ``ms``, ``mu`` or ``g`` are
+    given and the tyre's ``load`` is not, the tyre's load is set to the car's static wheel force
+    (ms + mu) g, so that the coupled system starts in equilibrium.
+    """
+
+    road: Road = field(default_factory=Road)
+    duration: float = 0.5
+    tyre: Mapping[str, float] = field(default_factory=dict)
+    car: Mapping[str, float] = field(default_factory=dict)
+
+    def __hash__(self) -> int:  # the parameter mappings are compared by value
+        return hash((self.road, self.duration, tuple(sorted(self.tyre.items())),
+                     tuple(sorted(self.car.items()))))
+
+    def with_(self, **changes) -> "Scenario":
+        return replace(self, **changes)
+
+    def tyre_parameters(self) -> Dict[str, float]:
+        params = dict(self.tyre)
+        params["contact"] = CONTACT_ROAD
+        if "load" not in params and any(k in self.car for k in CAR_DEFAULTS):
+            c = {**CAR_DEFAULTS, **self.car}
+            params["load"] = (c["ms"] + c["mu"]) * c["g"]
+        return params
+
+    def car_parameters(self) -> Dict[str, float]:
+        return dict(self.car)
+
+    @property
+    def load(self) -> float:
+        """The static wheel force (N): the tyre's load."""
+        c = {**CAR_DEFAULTS, **self.car}
+        return float(self.tyre_parameters().get("load", (c["ms"] + c["mu"]) * c["g"]))
+
+    def steps(self, step: float) -> int:
+        """Number of communication steps of ``step`` in ``duration`` (must divide it)."""
+        n = int(round(self.duration / step))
+        if n < 1 or abs(n * step - self.duration) > 1e-9 * self.duration:
+            raise ValueError(f"step {step} s does not divide the duration {self.duration} s")
+        return n
+
+    def cli_model_args(self) -> List[str]:
+        """Flags of ``ringtire coupled`` for the tyre and car parameters of this scenario."""
+        args: List[str] = []
+        for name, value in self.tyre_parameters().items():
+            if name == "contact":
+                continue
+            if name == "scheme":
+                args += ["--scheme", {1: "staggered", 2: "collocated"}[int(value)]]
+            elif name == "nonlinear":
+                if not value:
+                    args.append("--linear")
+            elif name in TYRE_FLAGS:
+                v = str(int(value)) if name == "nodes" else repr(float(value))
+                args.append(f"{TYRE_FLAGS[name]}={v}")
+            else:
+                raise ValueError(f"tyre parameter {name!r} has no counterpart in `ringtire coupled`")
+        for name, value in self.car.items():
+            if name not in CAR_FLAGS:
+                raise ValueError(f"car parameter {name!r} has no counterpart in `ringtire coupled`")
+            args.append(f"{CAR_FLAGS[name]}={float(value)!r}")
+        return args
+
+    def cli_road_args(self) -> List[str]:
+        """Flags of ``ringtire road``: the road and the road speed (Omega, R)."""
+        args = self.road.cli_args()
+        for name, flag in (("Omega", "--omega"), ("R", "--radius")):
+            if name in self.tyre:
+                args.append(f"{flag}={float(self.tyre[name])!r}")
+        return args
+
+
+# ------------------------------------------------------------------------------------------------
+# Time histories
+
+
+@dataclass
+class History:
+    """Time histories at the communication points t_k = k h, k = 0 .. n (SI units).
+
+    ``roadZ`` is the road height at t_k (the value the tyre reached at the end of step k - 1),
+    ``hubFz`` the tyre's force on the wheel centre (= load at rest), ``hubZ`` and ``bodyZ`` the
+    displacements from static equilibrium (up), ``bodyAcc`` the body acceleration and
+    ``contactForce`` the road contact force (>= 0, zero while airborne).
+    """
+
+    time: np.ndarray
+    roadZ: np.ndarray
+    hubFz: np.ndarray
+    hubZ: np.ndarray
+    bodyZ: np.ndarray
+    bodyAcc: np.ndarray
+    contactForce: np.ndarray
+    label: str = ""
+
+    @classmethod
+    def from_array(cls, data: np.ndarray, label: str = "") -> "History":
+        data = np.asarray(data, dtype=float)
+        return cls(*(data[:, i].copy() for i in range(len(COLUMNS))), label=label)
+
+    def array(self) -> np.ndarray:
+        return np.column_stack([getattr(self, c) for c in COLUMNS])
+
+    @property
+    def step(self) -> float:
+        return float(self.time[1] - self.time[0])
+
+    def to_csv(self, path: Path) -> Path:
+        """Writes the columns :data:`COLUMNS` with full precision (``repr``) to ``path``."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with path.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(COLUMNS)
+            for row in self.array():
+                w.writerow([repr(float(x)) for x in row])
+        return path
+
+    @classmethod
+    def from_csv(cls, path: Path, label: str = "") -> "History":
+        with Path(path).open() as f:
+            header = f.readline().strip().split(",")
+        if tuple(header) != COLUMNS:
+            raise ValueError(f"{path}: columns {header}, expected {list(COLUMNS)}")
+        return cls.from_array(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2), label)
+
+    def airborne(self) -> np.ndarray:
+        """Mask of the samples with zero contact force."""
+        return self.contactForce == 0.0
+
+    def airborne_time(self) -> float:
+        """Samples with zero contact force times the step (the definition of ``ringtire coupled``)."""
+        return float(np.count_nonzero(self.airborne()) * self.step)
+
+    def summary(self, load: float) -> Dict[str, float]:
+        """Peaks with the key names of ``ringtire coupled --json``."""
+        return {
+            "peak_dynamic_hub_fz_n": float(np.max(np.abs(self.hubFz - load))),
+            "peak_body_acc_m_per_s2": float(np.max(np.abs(self.bodyAcc))),
+            "peak_hub_z_m": float(np.max(np.abs(self.hubZ))),
+            "min_contact_force_n": float(np.min(self.contactForce)),
+            "airborne_time_s": self.airborne_time(),
+        }
+
+
+def relative_deviation(a: History, b: History, name: str, offset: float = 0.0) -> float:
+    """max_k |a_k - b_k| / max_k |b_k - offset|: the deviation of a time history relative to
+    the peak of the other (``offset`` = load for hubFz)."""
+    x, y = getattr(a, name), getattr(b, name)
+    if x.shape != y.shape or not np.allclose(a.time, b.time, rtol=0, atol=1e-12):
+        raise ValueError(f"histories {a.label!r} and {b.label!r} are not on the same time grid")
+    return float(np.max(np.abs(x - y)) / np.max(np.abs(y - offset)))
+
+
+# ------------------------------------------------------------------------------------------------
+# The command line: road samples and the monolithic reference
+
+
+def _run_cli(args: Sequence[str], timeout: float = 600.0) -> str:
+    cli = require_cli()
+    proc = subprocess.run([str(cli), *args], capture_output=True, text=True, timeout=timeout)
+    if proc.returncode != 0:
+        raise RuntimeError(
+            f"`ringtire {' '.join(args)}` failed with exit code {proc.returncode}:\n{proc.stderr.strip()}"
+        )
+    return proc.stdout
+
+
+def _run_args(scenario: Scenario, step: float) -> List[str]:
+    scenario.steps(step)  # checks that the step divides the duration
+    return [f"--duration={float(scenario.duration)!r}", f"--dt={float(step)!r}"]
+
+
+def road_samples(scenario: Scenario, step: float) -> Tuple[np.ndarray, np.ndarray]:
+    """The road height under the contact point at t_k = k ``step``, k = 0 .. n, from
+    ``ringtire road`` (the same road function as the monolithic reference).  Returns (t, z)."""
+    out = _run_cli(["road", *scenario.cli_road_args(), *_run_args(scenario, step), "--csv", "-"])
+    lines = out.strip().splitlines()
+    if lines[0].strip() != "time,roadZ":
+        raise RuntimeError(f"unexpected header of `ringtire road`: {lines[0]!r}")
+    data = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    n = scenario.steps(step)
+    if data.shape != (n + 1, 2):
+        raise RuntimeError(f"`ringtire road` gave {data.shape[0]} samples, expected {n + 1}")
+    return data[:, 0], data[:, 1]
+
+
+def monolithic(scenario: Scenario, step: float) -> Tuple[History, dict]:
+    """The monolithic reference: ``ringtire coupled`` with the scenario's road and parameters
+    at time step ``step``.  Returns its time histories and its ``--json`` summary (peaks and
+    the two lowest coupled modes, body then wheel hop)."""
+    with tempfile.TemporaryDirectory(prefix="ringtire-coupled-") as tmp:
+        path = Path(tmp) / "coupled.csv"
+        out = _run_cli(["coupled", *scenario.road.cli_args(), *scenario.cli_model_args(),
+                        *_run_args(scenario, step), "--csv", str(path), "--json"])
+        history = History.from_csv(path, label=f"monolithic h={step:g}")
+    return history, json.loads(out)
+
+
+# ------------------------------------------------------------------------------------------------
+# FMUs
+
+
+@dataclass
+class FmuModel:
+    """A loaded FMU: its model description, value references and variable types by name, and
+    the directory it is extracted to (shared by all instances created by this module)."""
+
+    path: Path
+    model_description: object
+    unzip_dir: str
+    vr: Dict[str, int]
+    types: Dict[str, str]
+    variables: Dict[str, object]
+    stamp: int = 0  # modification time of the FMU file when it was loaded (ns)
+
+    @property
+    def model_identifier(self) -> str:
+        return self.model_description.coSimulation.modelIdentifier
+
+    def check_parameters(self, params: Mapping[str, float]) -> None:
+        """Checks names, causality, type and the declared [min, max] of parameter values.
+
+        The FMUs reject bad values themselves (fmi2Error with a log message), but libcosim
+        aborts the whole process when an FMU rejects an initial value (see
+        :func:`run_libcosim`), so both masters check them here first.
+        """
+        unknown = [n for n in params if n not in self.vr]
+        if unknown:
+            raise KeyError(f"{self.path.name} has no variable(s) {unknown}")
+        for name, value in params.items():
+            var = self.variables[name]
+            if var.causality != "parameter":
+                raise ValueError(f"{self.path.stem}.{name} is not a parameter ({var.causality})")
+            if var.type == "Real":
+                x = float(value)
+                lo = float(var.min) if var.min is not None else -math.inf
+                hi = float(var.max) if var.max is not None else math.inf
+                if not (math.isfinite(x) and lo <= x <= hi):
+                    raise ValueError(f"{self.path.stem}.{name} = {value} is outside [{lo}, {hi}]")
+            elif var.type == "Integer":
+                if int(value) != value:
+                    raise ValueError(f"{self.path.stem}.{name} = {value} is not an integer")
+                lo = int(var.min) if var.min is not None else -(2**31)
+                hi = int(var.max) if var.max is not None else 2**31 - 1
+                if not lo <= int(value) <= hi:
+                    raise ValueError(f"{self.path.stem}.{name} = {value} is outside [{lo}, {hi}]")
+
+
+_LOADED: Dict[Path, FmuModel] = {}
+_TMP_DIRS: List[str] = []
+
+
+@atexit.register
+def _remove_extracted() -> None:
+    for d in _TMP_DIRS:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def load_fmu(path: Path) -> FmuModel:
+    """Reads and extracts an FMU once per process (cached by path and modification time)."""
+    from fmpy import extract, read_model_description
+
+    path = require_fmu(path).resolve()
+    cached = _LOADED.get(path)
+    stamp = path.stat().st_mtime_ns
+    if cached is not None and cached.stamp == stamp:
+        return cached
+    md = read_model_description(str(path))
+    if md.coSimulation is None:
+        raise ValueError(f"{path} is not a Co-Simulation FMU")
+    unzip_dir = extract(str(path), unzipdir=tempfile.mkdtemp(prefix=f"{path.stem}-"))
+    _TMP_DIRS.append(unzip_dir)
+    model = FmuModel(
+        path=path,
+        model_description=md,
+        unzip_dir=unzip_dir,
+        vr={v.name: v.valueReference for v in md.modelVariables},
+        types={v.name: v.type for v in md.modelVariables},
+        variables={v.name: v for v in md.modelVariables},
+        stamp=stamp,
+    )
+    _LOADED[path] = model
+    return model
+
+
+class _Slave:
+    """An fmpy FMU2Slave with a log capture: errors are raised as :class:`CosimError` carrying
+    the FMU's log messages."""
+
+    def __init__(self, model: FmuModel, instance_name: str) -> None:
+        from fmpy import calloc, free
+        from fmpy.fmi2 import (
+            FMU2Slave,
+            fmi2CallbackAllocateMemoryTYPE,
+            fmi2CallbackFreeMemoryTYPE,
+            fmi2CallbackFunctions,
+            fmi2CallbackLoggerTYPE,
+        )
+
+        self.model = model
+        self.name = instance_name
+        self.messages: List[str] = []
+        # Keep the ctypes callbacks alive as long as the instance.
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._alloc = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._free = fmi2CallbackFreeMemoryTYPE(free)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory = self._alloc
+        self._callbacks.freeMemory = self._free
+        self.slave = FMU2Slave(
+            guid=model.model_description.guid,
+            unzipDirectory=model.unzip_dir,
+            modelIdentifier=model.model_identifier,
+            instanceName=instance_name,
+        )
+        self._instantiated = False
+        self._initialized = False
+
+    def _log(self, env, instance_name, status, category, message) -> None:
+        text = (message or b"").decode("utf-8", errors="replace").replace("%%", "%")
+        self.messages.append(f"[status {int(status)}] {text}")
+
+    def error(self, exc: Exception, what: str) -> CosimError:
+        log = "\n".join(self.messages[-10:])
+        return CosimError(f"{self.name} ({self.model.path.name}): {what} failed: {exc}" +
+                          (f"\nFMU log:\n{log}" if log else ""))
+
+    def initialize(self, params: Mapping[str, float]) -> None:
+        self.model.check_parameters(params)
+        try:
+            self.slave.instantiate(callbacks=self._callbacks)
+            self._instantiated = True
+            self.slave.setupExperiment(startTime=0.0)
+            for name, value in params.items():
+                vr, kind = [self.model.vr[name]], self.model.types[name]
+                if kind == "Real":
+                    self.slave.setReal(vr, [float(value)])
+                elif kind == "Integer":
+                    self.slave.setInteger(vr, [int(value)])
+                elif kind == "Boolean":
+                    self.slave.setBoolean(vr, [bool(value)])
+                else:
+                    raise TypeError(f"unsupported type {kind} of {name}")
+            self.slave.enterInitializationMode()
+            self._initialized = True
+            self.slave.exitInitializationMode()
+        except Exception as exc:  # FMICallException or TypeError
+            raise self.error(exc, "initialisation") from exc
+
+    def vrs(self, names: Sequence[str]) -> List[int]:
+        return [self.model.vr[n] for n in names]
+
+    def close(self) -> None:
+        """Terminates (when initialised) and frees the instance; errors of fmi2Terminate after
+        a failed call are ignored (the original error is being raised)."""
+        if self._instantiated:
+            self._instantiated = False
+            if self._initialized:
+                self._initialized = False
+                try:
+                    self.slave.terminate()
+                except Exception:
+                    pass
+            self.slave.freeInstance()
+
+
+# ------------------------------------------------------------------------------------------------
+# The fmpy master
+
+
+def _road_for(scenario: Scenario, step: float, road: Optional[np.ndarray]) -> np.ndarray:
+    n = scenario.steps(step)
+    if road is None:
+        road = road_samples(scenario, step)[1]
+    road = np.asarray(road, dtype=float)
+    if road.shape != (n + 1,):
+        raise ValueError(f"road has {road.shape} samples, expected ({n + 1},)")
+    if road[0] != 0.0:
+        # The FMU's roadZ starts at 0 (its start value, the stationary level) and so does the
+        # monolithic reference; a road that does not start there would jump in the first step.
+        raise ValueError(f"the road must start at its stationary level (roadZ(0) = {road[0]} m)")
+    return road
+
+
+def run_fmpy(
+    scenario: Scenario,
+    step: float = 1e-4,
+    scheme: str = "jacobi",
+    road: Optional[np.ndarray] = None,
+    ringtire_fmu: Path = RINGTIRE_FMU,
+    quartercar_fmu: Path = QUARTERCAR_FMU,
+) -> History:
+    """Co-simulates the tyre and the quarter car with fmpy ``FMU2Slave`` instances.
+
+    ``step`` is the (constant) communication step; ``road`` the road heights at t_k = k step,
+    k = 0 .. n (default: :func:`road_samples`).  Each step from t_k = k step (computed as
+    k * step, never accumulated, and always passed the same ``step``):
+
+    ``scheme="jacobi"`` (both FMUs step in parallel from the outputs at t_k)::
+
+        read tyre.hubFz(t_k), car.hubZ(t_k)
+        tyre.roadZ <- road[k+1]; tyre.hubZ <- car.hubZ(t_k); car.hubFz <- tyre.hubFz(t_k)
+        tyre.doStep(t_k, h); car.doStep(t_k, h)
+
+    ``scheme="gauss-seidel"`` (car first; the tyre gets the car's hubZ at the end of the step)::
+
+        car.hubFz <- tyre.hubFz(t_k); car.doStep(t_k, h); read car.hubZ(t_k+1)
+        tyre.roadZ <- road[k+1]; tyre.hubZ <- car.hubZ(t_k+1); tyre.doStep(t_k, h)
+
+    Both FMUs take an input as its value at the end of the step (INPUT TIMING, module
+    docstring), so Jacobi uses the coupling signals one step late (first order in h) and
+    Gauss-Seidel only the tyre force.  This is the same exchange as libcosim's fixed-step
+    algorithm (:func:`run_libcosim`) for ``jacobi``.
+    """
+    if scheme not in ("jacobi", "gauss-seidel"):
+        raise ValueError(f"unknown scheme {scheme!r} (jacobi or gauss-seidel)")
+    n = scenario.steps(step)
+    road = _road_for(scenario, step, road)
+    tyre = _Slave(load_fmu(ringtire_fmu), "tyre")
+    car = _Slave(load_fmu(quartercar_fmu), "car")
+    out = np.empty((n + 1, len(COLUMNS)))
+    out[:, 0] = step * np.arange(n + 1)
+    out[:, 1] = road
+    try:
+        tyre.initialize(scenario.tyre_parameters())
+        car.initialize(scenario.car_parameters())
+        t_out = tyre.vrs(["hubFz", "contactForce"])
+        c_out = car.vrs(["hubZ", "bodyZ", "bodyAcc"])
+        t_in = tyre.vrs(["roadZ", "hubZ"])
+        c_in = car.vrs(["hubFz"])
+        ts, cs = tyre.slave, car.slave
+        k = 0
+        try:
+            fz, cf = ts.getReal(t_out)
+            zu, zs, acc = cs.getReal(c_out)
+            for k in range(n):
+                out[k, 2:] = fz, zu, zs, acc, cf
+                t = out[k, 0]
+                if scheme == "jacobi":
+                    ts.setReal(t_in, [road[k + 1], zu])
+                    cs.setReal(c_in, [fz])
+                    ts.doStep(t, step)
+                    cs.doStep(t, step)
+                    zu, zs, acc = cs.getReal(c_out)
+                else:
+                    cs.setReal(c_in, [fz])
+                    cs.doStep(t, step)
+                    zu, zs, acc = cs.getReal(c_out)
+                    ts.setReal(t_in, [road[k + 1], zu])
+                    ts.doStep(t, step)
+                fz, cf = ts.getReal(t_out)
+            out[n, 2:] = fz, zu, zs, acc, cf
+        except Exception as exc:
+            msgs = "\n".join(tyre.messages[-5:] + car.messages[-5:])
+            raise CosimError(f"fmpy co-simulation failed in step {k} (t = {k * step:g} s): {exc}"
+                             + (f"\nFMU log:\n{msgs}" if msgs else "")) from exc
+    finally:
+        tyre.close()
+        car.close()
+    return History.from_array(out, label=f"fmpy {scheme} h={step:g}")
+
+
+# ------------------------------------------------------------------------------------------------
+# The libcosim master
+
+
+def run_libcosim(
+    scenario: Scenario,
+    step: float = 1e-4,
+    road: Optional[np.ndarray] = None,
+    ringtire_fmu: Path = RINGTIRE_FMU,
+    quartercar_fmu: Path = QUARTERCAR_FMU,
+) -> History:
+    """Co-simulates the tyre and the quarter car with libcosim (``libcosimpy``).
+
+    libcosim's fixed-step algorithm steps all slaves from t_k in parallel and then copies each
+    connected output to its input, where it is set before the next step (Jacobi).  The
+    connections are tyre.hubFz -> car.hubFz and car.hubZ -> tyre.hubZ; the road is driven
+    through an *override* manipulator.
+
+    OVERRIDE TIMING (measured, ``tests/python/test_cosim.py``): a value given to
+    ``slave_real_values`` between ``step()`` calls, when the execution is at t_k (k steps
+    done; also before the first ``step()``, which initialises the execution), is set on the FMU
+    before its ``doStep(t_k, h)``.  With the FMUs' input timing it is therefore the value at
+    t_k+1, so road sample k + 1 is given before the (k+1)-th ``step()``: exactly the samples
+    :func:`run_fmpy` sets, and the two masters agree to round-off.
+
+    The histories come from a buffered time-series observer, which also records the initial
+    values (step 0, after initialisation).  libcosim counts time in integer nanoseconds, so the
+    step must be a whole number of nanoseconds; it passes the FMUs t_k = k h and h computed
+    from those (h varies in the last bits from step to step, which changes results at the 1e-13
+    level only).
+    """
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    from libcosimpy._internal import get_last_error_message
+
+    n = scenario.steps(step)
+    road = _road_for(scenario, step, road)
+    step_ns = int(round(step * 1e9))
+    if step_ns <= 0 or abs(step_ns - step * 1e9) > 1e-6 * step_ns:
+        raise ValueError(f"libcosim needs a step that is a whole number of nanoseconds, not {step} s")
+    tyre_m, car_m = load_fmu(ringtire_fmu), load_fmu(quartercar_fmu)
+    tyre_p, car_p = scenario.tyre_parameters(), scenario.car_parameters()
+    tyre_m.check_parameters(tyre_p)
+    car_m.check_parameters(car_p)
+
+    def fail(what: str) -> CosimError:
+        return CosimError(f"libcosim: {what}: {get_last_error_message()}")
+
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_step_size(step_ns)
+    # libcosim loads the FMU files itself (its own extraction).
+    ti = ex.add_local_slave(CosimLocalSlave(str(tyre_m.path), "tyre"))
+    ci = ex.add_local_slave(CosimLocalSlave(str(car_m.path), "car"))
+    if ti < 0 or ci < 0:
+        raise fail("adding the slaves failed")
+    for index, model, params in ((ti, tyre_m, tyre_p), (ci, car_m, car_p)):
+        for name, value in params.items():
+            vr, kind = model.vr[name], model.types[name]
+            if kind == "Real":
+                ok = ex.real_initial_value(index, vr, float(value))
+            elif kind == "Integer":
+                ok = ex.integer_initial_value(index, vr, int(value))
+            elif kind == "Boolean":
+                ok = ex.boolean_initial_value(index, vr, bool(value))
+            else:
+                raise TypeError(f"unsupported type {kind} of {name}")
+            if not ok:
+                raise fail(f"setting {model.path.stem}.{name} = {value}")
+    for (src, sname, sm), (dst, dname, dm) in (((ti, "hubFz", tyre_m), (ci, "hubFz", car_m)),
+                                              ((ci, "hubZ", car_m), (ti, "hubZ", tyre_m))):
+        if ex.connect_real_variables(src, sm.vr[sname], dst, dm.vr[dname]) != 0:
+            raise fail(f"connecting {sm.path.stem}.{sname} -> {dm.path.stem}.{dname}")
+    manipulator = CosimManipulator.create_override()
+    observer = CosimObserver.create_time_series(buffer_size=n + 1)
+    if not (ex.add_manipulator(manipulator) and ex.add_observer(observer)):
+        raise fail("adding the manipulator/observer")
+    observed = [(ti, tyre_m.vr["hubFz"]), (ci, car_m.vr["hubZ"]), (ci, car_m.vr["bodyZ"]),
+                (ci, car_m.vr["bodyAcc"]), (ti, tyre_m.vr["contactForce"])]
+    for index, vr in observed:
+        if not observer.start_time_series(index, vr, CosimVariableType.REAL):
+            raise fail("starting a time series")
+
+    road_vr = [tyre_m.vr["roadZ"]]
+    for k in range(n):
+        manipulator.slave_real_values(ti, road_vr, [float(road[k + 1])])
+        if not ex.step(1):
+            raise fail(f"step {k} (t = {k * step:g} s) failed")
+
+    out = np.empty((n + 1, len(COLUMNS)))
+    out[:, 0] = step * np.arange(n + 1)
+    out[:, 1] = road
+    for col, (index, vr) in enumerate(observed, start=2):
+        # libcosimpy trims its sample arrays by counting zero step numbers, which also drops a
+        # genuine step-0 sample; so step 0 is read on its own (2 slots: steps 0 and 1) and
+        # steps 1 .. n in one call.
+        times0, steps0, first = observer.time_series_real_samples(index, vr, 0, 2)
+        times, steps, values = observer.time_series_real_samples(index, vr, 1, n)
+        if list(steps0) != [0] or list(steps) != list(range(1, n + 1)):
+            raise CosimError(f"libcosim time series of slave {index}, vr {vr}: unexpected steps")
+        if any(t != k * step_ns for k, t in enumerate(times, start=1)):
+            raise CosimError("libcosim time series: unexpected time points")
+        out[0, col] = first[0]
+        out[1:, col] = values
+    return History.from_array(out, label=f"libcosim h={step:g}")
+
+
+# ------------------------------------------------------------------------------------------------
+# Modes from a free response
+
+
+def matrix_pencil(y: np.ndarray, dt: float, order: int, pencil: Optional[int] = None):
+    """Matrix-pencil fit y_k ~ sum_i a_i z_i^k (Hua and Sarkar 1990).
+
+    ``order`` is the number of poles kept (a damped oscillation takes a complex-conjugate
+    pair).  Returns (s, a): the continuous poles s_i = log(z_i) / dt (1/s) and the complex
+    amplitudes a_i (least squares), sorted by decreasing |a_i|.
+    """
+    y = np.asarray(y, dtype=float)
+    n = len(y)
+    L = pencil if pencil is not None else n // 3
+    if not order < L < n - order:
+        raise ValueError("need order < pencil < len(y) - order")
+    hankel = np.lib.stride_tricks.sliding_window_view(y, L + 1)  # (n - L) x (L + 1)
+    _, _, vh = np.linalg.svd(hankel, full_matrices=False)
+    v = vh[:order].conj().T  # (L + 1) x order: the signal subspace
+    z = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
+    vander = z[np.newaxis, :] ** np.arange(n)[:, np.newaxis]
+    a, *_ = np.linalg.lstsq(vander, y.astype(complex), rcond=None)
+    s = np.log(z.astype(complex)) / dt
+    idx = np.argsort(-np.abs(a))
+    return s[idx], a[idx]
+
+
+@dataclass(frozen=True)
+class Mode:
+    frequency_hz: float  # |s| / 2 pi (undamped natural frequency, as `ringtire coupled --json`)
+    damped_frequency_hz: float  # Im(s) / 2 pi
+    damping_ratio: float  # -Re(s) / |s|
+
+
+def estimate_mode(
+    t: np.ndarray,
+    y: np.ndarray,
+    band_hz: Tuple[float, float],
+    t_start: float,
+    t_end: float,
+    dt: float,
+    order: int = 8,
+) -> Mode:
+    """The dominant mode of the free response y(t) with a damped frequency in ``band_hz``.
+
+    The window [t_start, t_end] of y is resampled every ``dt`` (the nearest samples of the
+    uniform time grid), fitted by :func:`matrix_pencil` with ``order`` poles, and the
+    oscillatory pole in the band with the largest amplitude is returned.
+    """
+    h = float(t[1] - t[0])
+    stride = max(1, int(round(dt / h)))
+    k0, k1 = int(round(t_start / h)), int(round(t_end / h))
+    yy = np.asarray(y)[k0:k1 + 1:stride]
+    s, a = matrix_pencil(yy, stride * h, order)
+    for si in s:
+        f_d = si.imag / (2 * math.pi)
+        if band_hz[0] <= f_d <= band_hz[1]:
+            w = abs(si)
+            return Mode(w / (2 * math.pi), f_d, -si.real / w)
+    raise ValueError(f"no pole with a damped frequency in {band_hz} Hz: {s / (2 * math.pi)}")
+
+
+def body_and_wheel_hop_modes(history: History, t_free: float) -> Tuple[Mode, Mode]:
+    """The body mode (from bodyZ, every 5 ms, over the free response from ``t_free`` to the
+    end of the history or at most 3 s) and the wheel-hop mode (from hubZ, every 0.5 ms, over
+    0.4 s from ``t_free``, where it has decayed to 1 %) of a co-simulated or monolithic
+    response: see :func:`estimate_mode`.  The body window should span >= 2 s (3 periods)."""
+    t_end = float(history.time[-1])
+    if t_end < t_free + 0.4:
+        raise ValueError(f"need at least 0.4 s of free response after t = {t_free} s")
+    body = estimate_mode(history.time, history.bodyZ, (0.3, 5.0), t_free,
+                         min(t_end, t_free + 3.0), 5e-3)
+    hop = estimate_mode(history.time, history.hubZ, (5.0, 60.0), t_free, t_free + 0.4, 5e-4)
+    return body, hop
+
+
+# ------------------------------------------------------------------------------------------------
+# Reporting
+
+
+def peak_errors(cosim: History, reference: History, load: float) -> Dict[str, float]:
+    """Relative errors of the peaks of |hubFz - load| and |bodyAcc| against the reference."""
+    c, r = cosim.summary(load), reference.summary(load)
+    return {
+        "hubFz": c["peak_dynamic_hub_fz_n"] / r["peak_dynamic_hub_fz_n"] - 1.0,
+        "bodyAcc": c["peak_body_acc_m_per_s2"] / r["peak_body_acc_m_per_s2"] - 1.0,
+    }
+
+
+def format_summary(cosim: History, reference: History, load: float) -> str:
+    """A short table of the peaks of a co-simulation and of the monolithic reference."""
+    c, r = cosim.summary(load), reference.summary(load)
+    rows = [
+        ("peak |hubFz - load|", "N", "peak_dynamic_hub_fz_n", "{:10.2f}"),
+        ("peak |bodyAcc|", "m/s2", "peak_body_acc_m_per_s2", "{:10.4f}"),
+        ("peak |hubZ|", "mm", "peak_hub_z_m", "{:10.4f}"),
+        ("min contactForce", "N", "min_contact_force_n", "{:10.2f}"),
+        ("airborne time", "s", "airborne_time_s", "{:10.4f}"),
+    ]
+    lines = [f"  {'':24s} {'co-simulation':>14s} {'monolithic':>12s} {'difference':>11s}"]
+    for label, unit, key, fmt in rows:
+        scale = 1e3 if unit == "mm" else 1.0
+        a, b = c[key] * scale, r[key] * scale
+        diff = f"{(a / b - 1) * 100:+9.3f} %" if b != 0 else f"{a - b:+11.4g}"
+        lines.append(f"  {label + ' (' + unit + ')':24s} {fmt.format(a):>14s} {fmt.format(b):>12s} {diff:>11s}")
+    return "\n".join(lines)
+
+
+__all__ = [
+    "ROOT", "RINGTIRE_FMU", "QUARTERCAR_FMU", "CLI", "COLUMNS", "CONTACT_ROAD",
+    "MissingArtefactError", "CosimError", "Road", "Scenario", "History", "FmuModel", "Mode",
+    "require_fmu", "require_cli", "load_fmu", "road_samples", "monolithic", "run_fmpy",
+    "run_libcosim", "matrix_pencil", "estimate_mode", "body_and_wheel_hop_modes",
+    "relative_deviation", "peak_errors", "format_summary",
+]

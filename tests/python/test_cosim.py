@@ -1,0 +1,439 @@
+"""Co-simulation of RingTire.fmu with QuarterCar.fmu (a quarter car on the rolling tyre).
+
+Two masters of ``python/ringtire_cosim.py`` -- fmpy ``FMU2Slave`` instances stepped in Python
+(Jacobi and Gauss-Seidel) and libcosim (``libcosimpy``, its fixed-step Jacobi algorithm) -- are
+checked against each other and against the monolithic reference ``ringtire coupled`` (the same
+ring and quarter car integrated as one system with the same trapezoidal rule and the same input
+convention), which differs from a co-simulation only by the coupling error.
+
+Every run keeps the FMUs' default light Rayleigh damping of the ring (alphaM = 10 1/s,
+betaK = 2e-5 s): the one-step coupling delay of a co-simulation acts as negative damping (see
+``test_the_coupling_delay_removes_wheel_hop_damping_at_first_order``), and the paper's undamped
+ring coupled to the quarter car grows unstable at 1e-4 s communication steps
+(``test_the_undamped_ring_is_unstable_in_jacobi_cosimulation``).
+
+Runtime: about 12 s on 2 cores (an fmpy step of both FMUs costs ~20 us, a libcosim step ~100 us;
+the monolithic reference ~12 us).
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from pathlib import Path
+from typing import List, Tuple
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from fmpy.validation import validate_fmu
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "python"))
+
+import ringtire_cosim as rc  # noqa: E402
+
+H = 1e-4  # s: the FMUs' default maxStep, one internal step per communication step
+LOAD = 2452.5  # N: (ms + mu) g of the default quarter car = RingTire's default load
+OMEGA = 100.0  # rad/s: road speed Omega R = 28.5 m/s
+# The FMUs' defaults, spelled out: light damping of the ring (module docstring).
+TYRE = {"Omega": OMEGA, "alphaM": 10.0, "betaK": 2e-5}
+
+FLAT = rc.Scenario(road=rc.Road("flat"), duration=1.0, tyre=TYRE)
+# The 10 mm, 0.2 m (1 - cos) bump 1 m down the road: hit at 35.1 ms, left at 42.1 ms; the peaks
+# of hubFz and bodyAcc come at 39 and 41 ms.  3 s of free response follow for the body mode.
+BUMP = rc.Scenario(road=rc.Road("bump", bump_height=0.01, bump_length=0.2, bump_start=1.0),
+                   duration=3.0, tyre=TYRE)
+BUMP_SHORT = BUMP.with_(duration=0.5)  # for the step-size study (the peaks are all in it)
+# A 40 mm bump throws the wheel off the road (twice: 40 ms, then a 11 ms bounce).
+LIFT_OFF = BUMP.with_(road=rc.Road("bump", bump_height=0.04, bump_length=0.2, bump_start=1.0),
+                      duration=1.0)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def artefacts():
+    """Both FMUs and the CLI must exist: fail (never skip) with the command that builds them."""
+    try:
+        rc.require_fmu(rc.RINGTIRE_FMU)
+        rc.require_fmu(rc.QUARTERCAR_FMU)
+        rc.require_cli()
+    except rc.MissingArtefactError as exc:
+        pytest.fail(str(exc), pytrace=False)
+
+
+class Runs:
+    """Memoised runs, shared by the tests of this module."""
+
+    def __init__(self) -> None:
+        self._cache = {}
+
+    def _get(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    def road(self, sc: rc.Scenario, h: float) -> np.ndarray:
+        return self._get(("road", sc, h), lambda: rc.road_samples(sc, h)[1])
+
+    def monolithic(self, sc: rc.Scenario, h: float) -> Tuple[rc.History, dict]:
+        return self._get(("mono", sc, h), lambda: rc.monolithic(sc, h))
+
+    def master(self, sc: rc.Scenario, h: float, master: str) -> rc.History:
+        def make():
+            road = self.road(sc, h)
+            if master == "libcosim":
+                return rc.run_libcosim(sc, h, road=road)
+            return rc.run_fmpy(sc, h, scheme=master, road=road)
+
+        return self._get((master, sc, h), make)
+
+
+@pytest.fixture(scope="module")
+def runs() -> Runs:
+    return Runs()
+
+
+MASTERS = ["jacobi", "gauss-seidel", "libcosim"]  # the first two: the fmpy master
+
+
+def airborne_intervals(hist: rc.History) -> List[Tuple[float, float]]:
+    """(first, last) time of each run of consecutive samples with zero contact force."""
+    mask = np.concatenate([[False], hist.airborne(), [False]]).astype(int)
+    d = np.diff(mask)
+    starts, ends = np.nonzero(d == 1)[0], np.nonzero(d == -1)[0] - 1
+    return [(float(hist.time[a]), float(hist.time[b])) for a, b in zip(starts, ends)]
+
+
+# ------------------------------------------------------------------------------------------------
+# The road signal and the masters' timing
+
+
+def test_the_road_comes_from_one_source(runs):
+    """``ringtire road`` gives the road samples of ``ringtire coupled`` bit for bit, starting at
+    the stationary level, and the bump sits where Omega R puts it."""
+    for sc in (BUMP_SHORT, BUMP_SHORT.with_(road=rc.Road("random", road_class="B", seed=1))):
+        t, z = rc.road_samples(sc, H)
+        mono, _ = runs.monolithic(sc, H)
+        assert np.array_equal(t, mono.time) and np.array_equal(z, mono.roadZ), sc.road
+        assert z[0] == 0.0
+    z = runs.road(BUMP_SHORT, H)
+    t = H * np.arange(len(z))
+    v = OMEGA * 0.285
+    on = t[z > 0]
+    assert on[0] == pytest.approx(1.0 / v, abs=H) and on[-1] == pytest.approx(1.2 / v, abs=H)
+    assert z.max() == pytest.approx(0.01, rel=1e-4)
+
+
+def test_libcosim_applies_an_override_to_the_next_step():
+    """When a libcosim override takes effect, found by experiment.
+
+    The road is a different random height every step (0.2 mm), so a one-step shift shows at
+    once.  libcosim, given road[k + 1] through the override manipulator after k ``step()`` calls
+    (before the first one too, which also initialises the execution), matches the fmpy Jacobi
+    master that sets road[k + 1 + shift] before doStep(t_k, h) to round-off for shift = 0 only,
+    not for -1 or +1.  So an override set between steps is put on the FMU right before its next
+    doStep(t_k, h) (and not during initialisation: the first step still starts from roadZ = 0),
+    i.e. it is the input value at t_k + h under the FMUs' input timing.  Measured deviations
+    (max over hubFz, hubZ, relative to the peak): 2e-13 for shift 0, 0.52 and 0.50 for -1, +1.
+    """
+    n = 300
+    sc = BUMP.with_(duration=n * H)
+    rng = np.random.default_rng(7)
+    road = np.concatenate([[0.0], 2e-4 * rng.uniform(-1.0, 1.0, n + 1)])  # samples 0 .. n + 1
+    lc = rc.run_libcosim(sc, H, road=road[: n + 1])
+    deviation = {}
+    for shift in (-1, 0, 1):
+        shifted = np.concatenate([[0.0], road[1 + shift : n + 1 + shift]])
+        fm = rc.run_fmpy(sc, H, road=shifted)
+        deviation[shift] = max(rc.relative_deviation(lc, fm, "hubFz", LOAD),
+                               rc.relative_deviation(lc, fm, "hubZ"))
+    print(f"\nlibcosim vs fmpy Jacobi with road[k + 1 + shift] before step k: {deviation}")
+    assert deviation[0] < 1e-9, deviation
+    assert deviation[-1] > 1e-2 and deviation[1] > 1e-2, deviation
+
+
+# ------------------------------------------------------------------------------------------------
+# At rest
+
+
+@pytest.mark.parametrize("master", MASTERS)
+def test_the_coupled_system_stays_at_static_equilibrium_at_rest(runs, master):
+    """Flat road, no input, 1 s: the tyre's stationary wheel force equals the car's (ms + mu) g
+    to round-off (the staggered scheme balances exactly), so nothing moves.  Measured: exactly
+    0 for every state in all three masters (and in the monolithic reference)."""
+    hist = runs.master(FLAT, H, master)
+    assert hist.time[-1] == pytest.approx(1.0)
+    assert np.max(np.abs(hist.hubZ)) <= 1e-9
+    assert np.max(np.abs(hist.bodyZ)) <= 1e-9
+    assert np.max(np.abs(hist.bodyAcc)) <= 1e-9
+    assert np.max(np.abs(hist.hubFz - LOAD)) <= 1e-6
+    assert np.max(np.abs(hist.contactForce - LOAD)) <= 1e-6
+
+
+# ------------------------------------------------------------------------------------------------
+# The 10 mm bump
+
+
+def test_fmpy_and_libcosim_agree_on_the_bump(runs):
+    """Same exchange (Jacobi), same road samples at the same steps: the two masters agree to
+    1e-6 of the peaks over 3 s.  Measured ~1e-10 (libcosim passes the FMUs t and h computed
+    from integer nanoseconds, so h differs from 1e-4 in the last bits from step to step)."""
+    fm = runs.master(BUMP, H, "jacobi")
+    lc = runs.master(BUMP, H, "libcosim")
+    dev = {name: rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0)
+           for name in ("hubFz", "bodyAcc", "hubZ", "bodyZ", "contactForce")}
+    print(f"\nlibcosim vs fmpy, max deviation / peak: {dev}")
+    for name, d in dev.items():
+        assert d <= 1e-6, (name, d)
+
+
+@pytest.mark.parametrize("master", MASTERS)
+def test_bump_peaks_agree_with_the_monolithic_reference(runs, master):
+    """Peak |hubFz - load| and peak |bodyAcc| within 2 % of the monolithic system at 1e-4 s
+    communication steps.  Measured (reference 5784.5 N, 1.8958 m/s2): Jacobi (fmpy and
+    libcosim) +0.74 % / +0.46 %, Gauss-Seidel (fmpy) +0.36 % / +0.23 %.  2 % is the acceptance
+    limit: loose enough for the first-order coupling error at this step, tight enough to catch
+    a road set one step early or late or a wrong coupling sign (both give errors of several %)."""
+    hist = runs.master(BUMP_SHORT, H, master)
+    mono, summary = runs.monolithic(BUMP_SHORT, H)
+    # History.summary computes the peaks as `ringtire coupled --json` does.
+    ref = mono.summary(LOAD)
+    for key in ("peak_dynamic_hub_fz_n", "peak_body_acc_m_per_s2", "min_contact_force_n"):
+        assert ref[key] == pytest.approx(summary[key], rel=1e-12), key
+    err = rc.peak_errors(hist, mono, LOAD)
+    got = hist.summary(LOAD)
+    print(f"\n{master}: peaks {got['peak_dynamic_hub_fz_n']:.2f} N, "
+          f"{got['peak_body_acc_m_per_s2']:.4f} m/s2; errors vs monolithic at h = {H}: "
+          f"hubFz {err['hubFz']:+.3%}, bodyAcc {err['bodyAcc']:+.3%}")
+    assert abs(err["hubFz"]) <= 0.02
+    assert abs(err["bodyAcc"]) <= 0.02
+
+
+@pytest.mark.parametrize("scheme", ["jacobi", "gauss-seidel"])
+def test_the_coupling_error_falls_at_first_order_with_the_step(runs, scheme):
+    """Halving the communication step (1e-4 -> 5e-5 s) halves the peak errors: the coupling
+    lags by one step (first order).  Each co-simulation is compared with the monolithic run at
+    its own step, so the integrator's own (second-order, much smaller) error cancels.  Measured:
+    Jacobi 0.743 % -> 0.362 % (hubFz), 0.464 % -> 0.224 % (bodyAcc), ratio 0.49;
+    Gauss-Seidel 0.361 % -> 0.178 %, 0.228 % -> 0.111 %.  Asserted: ratio in [0.35, 0.65]."""
+    errors = {}
+    for h in (H, H / 2):
+        mono, _ = runs.monolithic(BUMP_SHORT, h)
+        errors[h] = rc.peak_errors(runs.master(BUMP_SHORT, h, scheme), mono, LOAD)
+    print(f"\n{scheme}: peak errors vs monolithic; " + "; ".join(
+        f"h = {h:g}: hubFz {e['hubFz']:+.3%}, bodyAcc {e['bodyAcc']:+.3%}" for h, e in errors.items()))
+    for key in ("hubFz", "bodyAcc"):
+        ratio = abs(errors[H / 2][key]) / abs(errors[H][key])
+        assert 0.35 <= ratio <= 0.65, (key, errors)
+
+
+# ------------------------------------------------------------------------------------------------
+# Modes
+
+
+T_FREE = 0.05  # s: the bump is left at 42.1 ms; from here on the response is free
+
+
+def test_the_mode_estimator_recovers_the_monolithic_eigenvalues(runs):
+    """Validates the estimator: the matrix-pencil fit of the *monolithic* free response
+    (bodyZ over 3 s every 5 ms; hubZ over 0.4 s every 0.5 ms) reproduces the eigenvalues of
+    the linearised coupled system from ``ringtire coupled --json`` (body 1.3734 Hz, zeta 0.261;
+    wheel hop 17.655 Hz, zeta 0.113).  Measured: within 1e-5 (frequency) and 3e-5 (damping
+    ratio); asserted 0.1 % and 0.5 %.  So what the next test measures is the co-simulation."""
+    mono, summary = runs.monolithic(BUMP, H)
+    for est, ref in zip(rc.body_and_wheel_hop_modes(mono, T_FREE), summary["modes"]):
+        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=1e-3), (est, ref)
+        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=5e-3), (est, ref)
+
+
+@pytest.mark.parametrize("master", MASTERS)
+def test_coupled_modes_from_the_cosimulation_match_the_eigenvalues(runs, master):
+    """Body and wheel-hop modes estimated from the co-simulated free response after the bump
+    are within 5 % (frequency |lambda| / 2 pi) of the monolithic system's eigenvalues.
+    Measured at h = 1e-4: body 1.37347 Hz vs 1.37343 Hz (+0.003 %), wheel hop 17.652 Hz vs
+    17.655 Hz (-0.02 %) for Jacobi (fmpy = libcosim); Gauss-Seidel -0.003 % / -0.01 %.
+    Damping ratios (reported, loosely asserted at 20 %): body 0.2611 vs 0.2611; wheel hop
+    0.1021 (Jacobi) and 0.1074 (Gauss-Seidel) vs 0.1126 -- the coupling delay removes damping,
+    see the next test."""
+    hist = runs.master(BUMP, H, master)
+    _, summary = runs.monolithic(BUMP, H)
+    for label, est, ref in zip(("body", "wheel hop"), rc.body_and_wheel_hop_modes(hist, T_FREE),
+                               summary["modes"]):
+        print(f"\n{master} {label}: {est.frequency_hz:.5f} Hz (eigenvalue {ref['frequency_hz']:.5f},"
+              f" {est.frequency_hz / ref['frequency_hz'] - 1:+.4%}), damping ratio "
+              f"{est.damping_ratio:.4f} (eigenvalue {ref['damping_ratio']:.4f}, "
+              f"{est.damping_ratio / ref['damping_ratio'] - 1:+.2%})", end="")
+        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=0.05), label
+        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=0.20), label
+
+
+def test_the_coupling_delay_removes_wheel_hop_damping_at_first_order(runs):
+    """Why the ring needs its light damping in co-simulation: with Jacobi coupling the tyre
+    sees the wheel centre one step late, which acts as a negative damping proportional to h.
+    Measured wheel-hop damping ratio (eigenvalue 0.1126): 0.1021 at h = 1e-4 (-9.3 %) and
+    0.1074 at 5e-5 (-4.6 %), the frequency stays within 0.02 %.  With the ring undamped
+    (alphaM = betaK = 0) its lightly damped modes lose more than they have and the coupled run
+    grows unstable at 1e-4 s."""
+    _, summary = runs.monolithic(BUMP_SHORT, H)
+    zeta = summary["modes"][1]["damping_ratio"]
+    loss = {}
+    for h in (H, H / 2):
+        hist = runs.master(BUMP_SHORT, h, "jacobi")
+        hop = rc.estimate_mode(hist.time, hist.hubZ, (5.0, 60.0), T_FREE, T_FREE + 0.4, 5e-4)
+        loss[h] = hop.damping_ratio / zeta - 1.0
+    print(f"\nwheel-hop damping ratio error (Jacobi): {loss}")
+    assert loss[H] < 0 and loss[H / 2] < 0
+    assert 0.35 <= loss[H / 2] / loss[H] <= 0.65
+
+
+def test_the_undamped_ring_is_unstable_in_jacobi_cosimulation(runs):
+    """The reason for the default damping in every other test: with alphaM = betaK = 0 the
+    Jacobi co-simulation at 1e-4 s grows (measured: the peak dynamic hubFz per 0.1 s window
+    doubles every 0.1 s, 2.9 kN in 0.1-0.2 s to 27 kN in 0.4-0.5 s; the FMU stops at 0.9 s
+    when a node moves more than R/2), while the undamped monolithic system decays (1.45 kN ->
+    0.61 kN) and so does the damped co-simulation (0.98 kN -> 0.025 kN)."""
+    undamped = BUMP_SHORT.with_(tyre={**TYRE, "alphaM": 0.0, "betaK": 0.0})
+
+    def envelope(hist, a, b):
+        m = (hist.time >= a) & (hist.time < b)
+        return float(np.max(np.abs(hist.hubFz[m] - LOAD)))
+
+    cosim = runs.master(undamped, H, "jacobi")
+    mono, _ = runs.monolithic(undamped, H)
+    damped = runs.master(BUMP_SHORT, H, "jacobi")
+    growth = envelope(cosim, 0.4, 0.5) / envelope(cosim, 0.1, 0.2)
+    print(f"\nundamped Jacobi growth 0.1-0.2 s -> 0.4-0.5 s: x{growth:.1f}; monolithic "
+          f"x{envelope(mono, 0.4, 0.5) / envelope(mono, 0.1, 0.2):.2f}; damped "
+          f"x{envelope(damped, 0.4, 0.5) / envelope(damped, 0.1, 0.2):.3f}")
+    assert growth > 4.0
+    assert envelope(mono, 0.4, 0.5) < envelope(mono, 0.1, 0.2)
+    assert envelope(damped, 0.4, 0.5) < 0.1 * envelope(damped, 0.1, 0.2)
+
+
+# ------------------------------------------------------------------------------------------------
+# Lift-off
+
+
+@pytest.mark.parametrize("master", MASTERS)
+def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
+    """40 mm bump: the wheel is thrown off the road right after the bump and bounces once more.
+
+    * contactForce is never negative, and it is *exactly* zero while airborne, over contiguous
+      intervals of samples (as many as in the monolithic run: 2; no chatter in and out of
+      contact), each longer than 5 ms;
+    * the first lift-off starts within 2 steps of the monolithic one (measured: same sample,
+      42.5 ms) and ends within 1 ms of it (82.4 vs 82.0 ms);
+    * the total airborne time (zero-force samples times h, as ``ringtire coupled``) is within
+      10 % of the monolithic 50.5 ms (measured 53.6 ms, +6.1 %, Jacobi; Gauss-Seidel closer);
+    * the run goes on after touchdown: finite states, back in contact for the last 0.5 s,
+      contact force within 1 % of the load and the wheel centre within 0.1 mm of its
+      equilibrium at the end (1 s).
+    """
+    hist = runs.master(LIFT_OFF, H, master)
+    mono, summary = runs.monolithic(LIFT_OFF, H)
+    assert np.isfinite(hist.array()).all()
+    assert hist.time[-1] == pytest.approx(LIFT_OFF.duration)
+    assert np.min(hist.contactForce) == 0.0  # reached, never below
+    intervals, ref_intervals = airborne_intervals(hist), airborne_intervals(mono)
+    print(f"\n{master}: airborne {hist.airborne_time() * 1e3:.1f} ms in {intervals}; monolithic "
+          f"{summary['airborne_time_s'] * 1e3:.1f} ms in {ref_intervals}")
+    assert len(ref_intervals) == 2
+    assert len(intervals) == len(ref_intervals)
+    for a, b in intervals:
+        assert b - a >= 5e-3
+        inside = (hist.time >= a) & (hist.time <= b)
+        assert np.all(hist.contactForce[inside] == 0.0)
+    (a, b), (ra, rb) = intervals[0], ref_intervals[0]
+    assert abs(a - ra) <= 2 * H
+    assert abs(b - rb) <= 1e-3
+    assert hist.airborne_time() == pytest.approx(summary["airborne_time_s"], rel=0.10)
+    tail = hist.time >= LIFT_OFF.duration - 0.5
+    assert np.all(hist.contactForce[tail] > 0.0)
+    assert hist.contactForce[-1] == pytest.approx(LOAD, rel=0.01)
+    assert abs(hist.hubZ[-1]) <= 1e-4
+
+
+def test_lift_off_is_the_same_in_both_masters_and_converges(runs):
+    """The unilateral contact does not break the agreement of the masters (measured 4e-13 of
+    the peaks), and the airborne-time error falls with the step: Jacobi +6.1 % at 1e-4 s,
+    +3.3 % at 5e-5 s (monolithic 50.5 / 50.6 ms)."""
+    fm = runs.master(LIFT_OFF, H, "jacobi")
+    lc = runs.master(LIFT_OFF, H, "libcosim")
+    for name in ("hubFz", "contactForce", "hubZ", "bodyAcc"):
+        assert rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0) <= 1e-6
+    assert np.array_equal(lc.airborne(), fm.airborne())
+    err = {}
+    for h in (H, H / 2):
+        _, summary = runs.monolithic(LIFT_OFF, h)
+        err[h] = runs.master(LIFT_OFF, h, "jacobi").airborne_time() / summary["airborne_time_s"] - 1
+    print(f"\nairborne-time error (Jacobi): {err}")
+    assert abs(err[H / 2]) < abs(err[H])
+
+
+# ------------------------------------------------------------------------------------------------
+# The QuarterCar FMU
+
+
+def test_validate_quarter_car_fmu_reports_no_problems():
+    problems = validate_fmu(str(rc.QUARTERCAR_FMU))
+    assert problems == [], "fmpy.validate_fmu found problems:\n" + "\n".join(problems)
+
+
+def test_quarter_car_declares_the_coupling_interface():
+    md = read_model_description(str(rc.QUARTERCAR_FMU))
+    assert md.fmiVersion == "2.0" and md.coSimulation.modelIdentifier == "QuarterCar"
+    by_name = {v.name: v for v in md.modelVariables}
+    assert [n for n, v in by_name.items() if v.causality == "input"] == ["hubFz"]
+    assert [n for n, v in by_name.items() if v.causality == "output"] == [
+        "hubZ", "bodyZ", "bodyAcc", "suspensionTravel",
+    ]
+    assert float(by_name["hubFz"].start) == LOAD
+    for unknown in md.outputs:  # no direct feedthrough: no algebraic loop with RingTire
+        assert unknown.dependencies == [], unknown.variable.name
+
+
+def test_quarter_car_is_built_on_the_same_fmi_layer_as_ringtire():
+    """QuarterCar uses the repository's FMI 2.0 layer (``fmi2/``, crate ``fmi2-cs``), not a
+    copy of it: both model descriptions name the same generation tool (the layer), and the
+    QuarterCar crate's sources hold only the model, its variable table and documentation
+    prose -- no C ABI (no ``extern "C"``, ``#[no_mangle]`` or ``fmi2Instantiate``), which lives
+    in the layer and is exported by the one-line ``export_fmi2!`` of the cdylib crate."""
+    tools = {}
+    for fmu in (rc.RINGTIRE_FMU, rc.QUARTERCAR_FMU):
+        tools[fmu.stem] = read_model_description(str(fmu)).generationTool
+    assert tools["RingTire"] == tools["QuarterCar"], tools
+    assert re.search(r"\(fmi2-cs\)$", tools["QuarterCar"]), tools
+
+    layer = REPO / "fmi2" / "src"
+    assert any("fmi2Instantiate" in p.read_text() for p in layer.glob("*.rs")), \
+        "the FMI layer itself must define fmi2Instantiate (else this test checks nothing)"
+    model_dir = REPO / "fmu" / "quarter-car" / "src"
+    sources = sorted(model_dir.glob("**/*.rs"))
+    assert sources, model_dir
+    for path in sources:
+        text = path.read_text()
+        for needle in ('extern "C"', "no_mangle", "fmi2Instantiate"):
+            assert needle not in text, f"{path.relative_to(REPO)} contains {needle!r}"
+    manifest = (REPO / "fmu" / "quarter-car" / "Cargo.toml").read_text()
+    assert re.search(r'^fmi2-cs\s*=\s*\{\s*path\s*=\s*"\.\./\.\./fmi2"', manifest, re.M), manifest
+    cdylib = (REPO / "fmu" / "quarter-car-cdylib" / "src" / "lib.rs").read_text()
+    code = [line for line in cdylib.splitlines() if line.strip() and not line.strip().startswith("//")]
+    assert code == ["fmi2_cs::export_fmi2!(quarter_car_fmu::QuarterCarModel);"], code
+
+
+# ------------------------------------------------------------------------------------------------
+# Errors of the module
+
+
+def test_the_module_reports_missing_artefacts_and_fmu_errors(tmp_path):
+    with pytest.raises(rc.MissingArtefactError, match="cargo run -p fmu-build --release"):
+        rc.run_fmpy(FLAT, H, ringtire_fmu=tmp_path / "RingTire.fmu")
+    with pytest.raises(ValueError, match="kContact"):  # checked against the declared range
+        rc.run_libcosim(FLAT.with_(tyre={"kContact": -1.0}), H)
+    # A value inside the declared range that the FMU rejects: the FMU's message is passed on.
+    with pytest.raises(rc.CosimError, match=r"kContact.*outside the allowed range"):
+        rc.run_fmpy(FLAT.with_(duration=0.01, tyre={"kContact": 0.0}), H)
+    with pytest.raises(RuntimeError, match="ringtire coupled"):
+        rc.monolithic(FLAT.with_(duration=0.01, tyre={"kContact": 0.0}), H)
+    with pytest.raises(ValueError, match="does not divide"):
+        rc.run_fmpy(FLAT.with_(duration=0.01), 3e-4)
