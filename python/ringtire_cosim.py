@@ -60,7 +60,7 @@ QUARTERCAR_FMU = ROOT / "target" / "fmu" / "QuarterCar.fmu"
 CLI = ROOT / "target" / "release" / "ringtire"
 
 FMU_BUILD = "cd {root} && cargo run -p fmu-build --release"
-CLI_BUILD = "cd {root} && cargo build --release -p ringtire"
+CLI_BUILD = "cd {root} && cargo build --release -p ringtire-cli"
 
 #: Columns of a :class:`History` (and of the CSV files): those of ``ringtire coupled --csv``.
 COLUMNS = ("time", "roadZ", "hubFz", "hubZ", "bodyZ", "bodyAcc", "contactForce")

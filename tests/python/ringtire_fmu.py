@@ -32,7 +32,7 @@ FMU_PATH = REPO_ROOT / "target" / "fmu" / "RingTire.fmu"
 CLI_PATH = REPO_ROOT / "target" / "release" / "ringtire"
 
 FMU_BUILD_HINT = "build it with `cd {root} && cargo run -p fmu-build --release`"
-CLI_BUILD_HINT = "build it with `cd {root} && cargo build --release -p ringtire`"
+CLI_BUILD_HINT = "build it with `cd {root} && cargo build --release -p ringtire-cli`"
 
 # Light Rayleigh damping recommended by the FMU documentation for time-domain work
 # (about 1.5 % of critical at 150 Hz; strong damping of the grid-scale modes).

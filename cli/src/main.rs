@@ -10,6 +10,23 @@ use ringtire::road::{RandomRoad, RoadProfile};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
 use serde::Serialize;
 
+/// Writes a line to standard output; a closed pipe (`ringtire ... | head`) ends the program
+/// quietly, any other failure is an error.
+macro_rules! out {
+    ($($t:tt)*) => {
+        out_raw(&format!("{}\n", format_args!($($t)*)))?
+    };
+}
+
+fn out_raw(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(format!("cannot write to standard output: {e}")),
+    }
+}
+
 #[derive(Parser, Debug)]
 #[command(name = "ringtire", version, about = "Nonlinear rotating ring tire model (Vu, Duhamel, Abbadi, Yin, Gaudin)")]
 struct Cli {
@@ -162,8 +179,7 @@ impl RunArgs {
             text.push('\n');
         }
         if path.as_os_str() == "-" {
-            print!("{text}");
-            Ok(())
+            out_raw(&text)
         } else {
             std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
         }
@@ -398,23 +414,24 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+                out!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
-                println!(
+                out!(
                     "scheme              {:?}, N = {}, {}",
                     out.scheme,
                     out.nodes,
                     if out.linear { "linear" } else { "nonlinear" }
                 );
-                println!("base u (radial)     {:+.6e} m", out.base_u_m);
-                println!("base w (tangential) {:+.6e} m", out.base_w_m);
-                println!("hub force x         {:+.6e} N", out.hub_fx_n);
-                println!("hub force z         {:+.6e} N (load {} N)", out.hub_fz_n, out.load_n);
-                println!(
+                out!("base u (radial)     {:+.6e} m", out.base_u_m);
+                out!("base w (tangential) {:+.6e} m", out.base_w_m);
+                out!("hub force x         {:+.6e} N", out.hub_fx_n);
+                out!("hub force z         {:+.6e} N (load {} N)", out.hub_fz_n, out.load_n);
+                out!(
                     "Newton              {} iterations in {} continuation steps",
-                    out.newton_iterations, out.continuation_steps
+                    out.newton_iterations,
+                    out.continuation_steps
                 );
-                println!("residual            {:.3e} N/m ({:.3e} relative)", out.residual, out.residual_relative);
+                out!("residual            {:.3e} N/m ({:.3e} relative)", out.residual, out.residual_relative);
             }
         }
         Command::Modes { model, count, base, json } => {
@@ -434,11 +451,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 })
                 .collect();
             if json {
-                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+                out!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
-                println!("{:>4} {:>12} {:>5} {:>14}", "#", "f [Hz]", "n", "Re(lambda) 1/s");
+                out!("{:>4} {:>12} {:>5} {:>14}", "#", "f [Hz]", "n", "Re(lambda) 1/s");
                 for m in &out {
-                    println!("{:4} {:12.4} {:5} {:14.3e}", m.index, m.frequency_hz, m.wave_number, m.growth_rate_per_s);
+                    out!("{:4} {:12.4} {:5} {:14.3e}", m.index, m.frequency_hz, m.wave_number, m.growth_rate_per_s);
                 }
             }
         }
@@ -465,16 +482,26 @@ fn run(cli: Cli) -> Result<(), String> {
                 })
                 .collect();
             if json {
-                println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+                out!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
-                println!(
+                out!(
                     "{:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
-                    "f [Hz]", "|Hzz| dB", "arg Hzz", "|Hxx| dB", "arg Hxx", "|Hxz| dB"
+                    "f [Hz]",
+                    "|Hzz| dB",
+                    "arg Hzz",
+                    "|Hxx| dB",
+                    "arg Hxx",
+                    "|Hxz| dB"
                 );
                 for o in &out {
-                    println!(
+                    out!(
                         "{:10.3} {:10.3} {:10.2} {:10.3} {:10.2} {:10.3}",
-                        o.frequency_hz, o.zz_db, o.zz_phase_deg, o.xx_db, o.xx_phase_deg, o.xz_db
+                        o.frequency_hz,
+                        o.zz_db,
+                        o.zz_phase_deg,
+                        o.xx_db,
+                        o.xx_phase_deg,
+                        o.xz_db
                     );
                 }
             }
@@ -536,19 +563,22 @@ fn run(cli: Cli) -> Result<(), String> {
                     .collect(),
             };
             if json {
-                println!("{}", serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
+                out!("{}", serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
             } else if run.csv.as_deref().is_none_or(|p| p.as_os_str() != "-") {
-                println!("road speed             {:.3} m/s", summary.road_speed_m_per_s);
-                println!("peak dynamic hub force {:.3} N", summary.peak_dynamic_hub_fz_n);
-                println!("peak body acceleration {:.4} m/s2", summary.peak_body_acc_m_per_s2);
-                println!(
+                out!("road speed             {:.3} m/s", summary.road_speed_m_per_s);
+                out!("peak dynamic hub force {:.3} N", summary.peak_dynamic_hub_fz_n);
+                out!("peak body acceleration {:.4} m/s2", summary.peak_body_acc_m_per_s2);
+                out!(
                     "min contact force      {:.3} N, airborne {:.4} s",
-                    summary.min_contact_force_n, summary.airborne_time_s
+                    summary.min_contact_force_n,
+                    summary.airborne_time_s
                 );
                 for m in &summary.modes {
-                    println!(
+                    out!(
                         "mode {:.4} Hz (damped {:.4} Hz), damping ratio {:.4}",
-                        m.frequency_hz, m.damped_frequency_hz, m.damping_ratio
+                        m.frequency_hz,
+                        m.damped_frequency_hz,
+                        m.damping_ratio
                     );
                 }
             }
