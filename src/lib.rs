@@ -19,6 +19,7 @@ pub mod road;
 pub mod sparse;
 
 pub use error::{Error, Result};
+pub use faer::c64;
 pub use ring::frf::{Damping, FrfPoint};
 pub use ring::matrices::Matrices;
 pub use ring::modes::{Base, Mode};

@@ -3,11 +3,13 @@
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
 
 use ringtire::dynamics::{Contact, LinearRing, Method, QuarterCarParams, Rayleigh, RingQuarterCar};
 use ringtire::road::{RandomRoad, RoadProfile};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
+use ringtire_plot::{CampbellFigure, FrfFigure, FrfMapFigure, ModeShapesFigure, ShapeFigure};
 use serde::Serialize;
 
 /// Writes a line to standard output; a closed pipe (`ringtire ... | head`) ends the program
@@ -47,25 +49,110 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Eigenfrequencies and wave numbers about the stationary state.
+    /// Eigenfrequencies and wave numbers about the stationary state (--plot: mode shapes).
+    ///
+    /// With --plot, draws the mode shapes for a free and a fixed base (Figs. 8-9) as modes.png,
+    /// modes.svg and modes.csv in --out.
     Modes {
         #[command(flatten)]
         model: ModelArgs,
-        /// Number of modes (lowest frequencies first).
-        #[arg(long, default_value_t = 20)]
-        count: usize,
-        /// Base node free (as loaded) or held (radial and tangential displacement zero).
+        /// Number of modes (lowest frequencies first) [default: 20, with --plot 8 per base].
+        #[arg(long)]
+        count: Option<usize>,
+        /// Base node free (as loaded) or held (radial and tangential displacement zero); --plot
+        /// draws both.
         #[arg(long, default_value = "free")]
         base: Base,
+        /// Draw the mode shapes instead of printing the table.
+        #[arg(long)]
+        plot: bool,
+        /// Largest displacement of each drawn mode, m.
+        #[arg(long, default_value_t = 0.03, requires = "plot", allow_negative_numbers = true)]
+        amplitude: f64,
+        #[command(flatten)]
+        out: OutArgs,
         #[arg(long)]
         json: bool,
     },
-    /// Frequency response: hub force per unit harmonic base force.
+    /// Frequency response: hub force per unit harmonic base force (--plot: magnitude and phase).
+    ///
+    /// With --plot, draws magnitude (dB) and phase of H_zz and H_xx for one or several speeds
+    /// (Figs. 10, 13, 14) as frf.png, frf.svg and frf.csv in --out.
     Frf {
         #[command(flatten)]
         model: ModelArgs,
         #[command(flatten)]
         sweep: SweepArgs,
+        /// Draw the response instead of printing the table.
+        #[arg(long)]
+        plot: bool,
+        /// Rotation speeds of the curves, rad/s, comma-separated [default: --omega].
+        #[arg(long, value_delimiter = ',', requires = "plot", allow_hyphen_values = true)]
+        speeds: Vec<f64>,
+        #[command(flatten)]
+        out: OutArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Picture of the stationary shape: undeformed, linear and nonlinear (Figs. 6-7).
+    ///
+    /// Writes shape.png, shape.svg and shape.csv in --out; the displacements are magnified by
+    /// --exaggeration in the picture (the CSV has the true ones).
+    Shape {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Factor on the displacements in the picture (stated on it).
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        exaggeration: f64,
+        #[command(flatten)]
+        out: OutArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Campbell diagram: eigenfrequencies against the rotation speed (Figs. 11-12).
+    ///
+    /// Two sweeps, the undeformed (load 0) and the loaded tire, on the available cores; writes
+    /// campbell.png, campbell.svg and campbell.csv in --out.
+    Campbell {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        /// Number of modes per speed (lowest frequencies first).
+        #[arg(long, default_value_t = 20)]
+        count: usize,
+        /// Base node free or held.
+        #[arg(long, default_value = "free")]
+        base: Base,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Print the points as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Colour map of |H_zz| in dB over frequency and rotation speed (Fig. 15).
+    ///
+    /// One frequency response per speed, on the available cores; writes frf-map.png,
+    /// frf-map.svg and frf-map.csv in --out.
+    FrfMap {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[command(flatten)]
+        freq: FreqArgs,
+        /// Structural loss factor eta (K -> K (1 + i eta)); light damping keeps the map finite.
+        #[arg(long, default_value_t = 0.02, allow_negative_numbers = true)]
+        loss_factor: f64,
+        /// Rayleigh mass coefficient alphaM, 1/s.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        alpha_m: f64,
+        /// Rayleigh stiffness coefficient betaK, s.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        beta_k: f64,
+        #[command(flatten)]
+        speed: SpeedArgs,
+        #[command(flatten)]
+        out: OutArgs,
+        /// Print the peak of each speed as JSON.
         #[arg(long)]
         json: bool,
     },
@@ -284,6 +371,17 @@ impl ModelArgs {
         }
     }
 
+    fn newton(&self) -> NewtonOptions {
+        NewtonOptions { linear: self.linear, ..Default::default() }
+    }
+
+    /// The parameters, validated.
+    fn checked_params(&self) -> Result<RingParams, String> {
+        let p = self.params();
+        p.validate().map_err(|e| e.to_string())?;
+        Ok(p)
+    }
+
     fn solve(&self) -> Result<(Ring, StationaryState), String> {
         let ring = Ring::new(self.params(), self.scheme).map_err(|e| e.to_string())?;
         let opts = NewtonOptions { linear: self.linear, ..Default::default() };
@@ -292,8 +390,9 @@ impl ModelArgs {
     }
 }
 
+/// A frequency grid.
 #[derive(Args, Debug, Clone)]
-struct SweepArgs {
+struct FreqArgs {
     /// First frequency, Hz.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     f_min: f64,
@@ -303,18 +402,9 @@ struct SweepArgs {
     /// Frequency step, Hz.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     df: f64,
-    /// Structural loss factor eta (K -> K (1 + i eta)).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    loss_factor: f64,
-    /// Rayleigh mass coefficient alphaM, 1/s.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    alpha_m: f64,
-    /// Rayleigh stiffness coefficient betaK, s.
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    beta_k: f64,
 }
 
-impl SweepArgs {
+impl FreqArgs {
     fn frequencies(&self) -> Result<Vec<f64>, String> {
         let (a, b, d) = (self.f_min, self.f_max, self.df);
         if !(a.is_finite() && a >= 0.0) {
@@ -332,10 +422,109 @@ impl SweepArgs {
         }
         Ok((0..count).map(|k| a + k as f64 * d).collect())
     }
+}
+
+#[derive(Args, Debug, Clone)]
+struct SweepArgs {
+    #[command(flatten)]
+    freq: FreqArgs,
+    /// Structural loss factor eta (K -> K (1 + i eta)).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    loss_factor: f64,
+    /// Rayleigh mass coefficient alphaM, 1/s.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    alpha_m: f64,
+    /// Rayleigh stiffness coefficient betaK, s.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    beta_k: f64,
+}
+
+impl SweepArgs {
+    fn frequencies(&self) -> Result<Vec<f64>, String> {
+        self.freq.frequencies()
+    }
 
     fn damping(&self) -> Damping {
         Damping { loss_factor: self.loss_factor, alpha_m: self.alpha_m, beta_k: self.beta_k }
     }
+}
+
+/// An equally spaced range of rotation speeds.
+#[derive(Args, Debug, Clone)]
+struct SpeedArgs {
+    /// Lowest rotation speed, rad/s.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    speed_min: f64,
+    /// Highest rotation speed, rad/s.
+    #[arg(long, default_value_t = 200.0, allow_negative_numbers = true)]
+    speed_max: f64,
+    /// Number of speeds from --speed-min to --speed-max.
+    #[arg(long, default_value_t = 41)]
+    speeds: usize,
+}
+
+impl SpeedArgs {
+    fn speeds(&self) -> Result<Vec<f64>, String> {
+        let (a, b, n) = (self.speed_min, self.speed_max, self.speeds);
+        if !(a.is_finite() && a >= 0.0) {
+            return Err(format!("--speed-min = {a} rad/s must be >= 0"));
+        }
+        if !(b.is_finite() && b > a) {
+            return Err(format!("--speed-max = {b} rad/s must be > --speed-min = {a} rad/s"));
+        }
+        if !(2..=10_000).contains(&n) {
+            return Err(format!("--speeds = {n} must be in [2, 10000]"));
+        }
+        ringtire::analysis::grid(a, b, n).map_err(|e| e.to_string())
+    }
+}
+
+/// Where the pictures go.
+#[derive(Args, Debug, Clone)]
+struct OutArgs {
+    /// Output directory (created if missing) for NAME.png, NAME.svg and NAME.csv.
+    #[arg(long, default_value = ".")]
+    out: std::path::PathBuf,
+    /// No progress bar (it is also hidden when standard error is not a terminal).
+    #[arg(long)]
+    quiet: bool,
+}
+
+impl OutArgs {
+    /// A progress bar over `total` steps on standard error, or a hidden one.
+    fn progress(&self, total: usize, what: &str) -> ProgressBar {
+        use std::io::IsTerminal;
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return ProgressBar::hidden();
+        }
+        let style = ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} speeds, {elapsed} (eta {eta})")
+            .map(|s| s.progress_chars("=> "))
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
+        ProgressBar::new(total as u64).with_style(style).with_message(what.to_string())
+    }
+
+    /// Writes the figure and reports the files on standard output (or returns them for JSON).
+    fn write<F: ringtire_plot::Figure>(&self, figure: &F, name: &str, json: bool) -> Result<FilesOut, String> {
+        let w = ringtire_plot::write_figure(figure, &self.out, name).map_err(|e| e.to_string())?;
+        let files = FilesOut {
+            png: w.png.display().to_string(),
+            svg: w.svg.display().to_string(),
+            csv: w.csv.display().to_string(),
+        };
+        if !json {
+            out!("wrote {}", files.png);
+            out!("wrote {}", files.svg);
+            out!("wrote {}", files.csv);
+        }
+        Ok(files)
+    }
+}
+
+#[derive(Serialize)]
+struct FilesOut {
+    png: String,
+    svg: String,
+    csv: String,
 }
 
 #[derive(Serialize)]
@@ -434,7 +623,48 @@ fn run(cli: Cli) -> Result<(), String> {
                 out!("residual            {:.3e} N/m ({:.3e} relative)", out.residual, out.residual_relative);
             }
         }
-        Command::Modes { model, count, base, json } => {
+        Command::Modes { model, count, base, plot, amplitude, out: dest, json } => {
+            if plot {
+                let count = count.unwrap_or(8);
+                if count == 0 || count > 64 {
+                    return Err(format!("--count = {count} must be in [1, 64] with --plot"));
+                }
+                if !(amplitude.is_finite() && amplitude > 0.0) {
+                    return Err(format!("--amplitude = {amplitude} m must be > 0"));
+                }
+                let p = model.checked_params()?;
+                let fig = ModeShapesFigure::compute(
+                    &p,
+                    model.scheme,
+                    &model.newton(),
+                    count,
+                    &[Base::Free, Base::Fixed],
+                    amplitude,
+                )
+                .map_err(|e| e.to_string())?;
+                let files = dest.write(&fig, "modes", json)?;
+                if json {
+                    let groups: Vec<_> = fig
+                        .groups
+                        .iter()
+                        .map(|g| {
+                            serde_json::json!({
+                                "base": g.base,
+                                "modes": g.modes.iter().enumerate().map(|(k, m)| ModeOut {
+                                    index: k + 1,
+                                    frequency_hz: m.frequency_hz,
+                                    wave_number: m.wave_number,
+                                    growth_rate_per_s: m.growth_rate,
+                                }).collect::<Vec<_>>(),
+                            })
+                        })
+                        .collect();
+                    let v = serde_json::json!({ "files": files, "groups": groups });
+                    out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+                }
+                return Ok(());
+            }
+            let count = count.unwrap_or(20);
             if count == 0 || count > 2000 {
                 return Err(format!("--count = {count} must be in [1, 2000]"));
             }
@@ -459,7 +689,40 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
             }
         }
-        Command::Frf { model, sweep, json } => {
+        Command::Frf { model, sweep, plot, speeds, out: dest, json } => {
+            if plot {
+                let freqs = sweep.frequencies()?;
+                let p = model.checked_params()?;
+                let speeds = if speeds.is_empty() { vec![p.Omega] } else { speeds };
+                if let Some(s) = speeds.iter().find(|s| !s.is_finite()) {
+                    return Err(format!("--speeds: {s} rad/s is not a finite speed"));
+                }
+                let damping = sweep.damping();
+                damping.validate().map_err(|e| e.to_string())?;
+                let bar = dest.progress(speeds.len(), "frequency response");
+                let fig =
+                    FrfFigure::compute(&p, model.scheme, &model.newton(), &speeds, &freqs, &damping, &|| bar.inc(1))
+                        .map_err(|e| e.to_string())?;
+                bar.finish_and_clear();
+                let files = dest.write(&fig, "frf", json)?;
+                if json {
+                    let peaks: Vec<_> = fig
+                        .curves
+                        .iter()
+                        .map(|c| {
+                            let peak = c.points.iter().max_by(|a, b| a.zz().norm().total_cmp(&b.zz().norm()));
+                            serde_json::json!({
+                                "omega_rad_s": c.omega,
+                                "zz_peak_hz": peak.map(|p| p.frequency_hz),
+                                "zz_peak_db": peak.map(|p| db(p.zz().norm())),
+                            })
+                        })
+                        .collect();
+                    let v = serde_json::json!({ "files": files, "curves": peaks });
+                    out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+                }
+                return Ok(());
+            }
             let freqs = sweep.frequencies()?;
             let (ring, st) = model.solve()?;
             let points = ring.linearise(&st).frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?;
@@ -504,6 +767,74 @@ fn run(cli: Cli) -> Result<(), String> {
                         o.xz_db
                     );
                 }
+            }
+        }
+        Command::Shape { model, exaggeration, out: dest, json } => {
+            if !(exaggeration.is_finite() && exaggeration > 0.0) {
+                return Err(format!("--exaggeration = {exaggeration} must be > 0"));
+            }
+            let p = model.checked_params()?;
+            let fig =
+                ShapeFigure::compute(&p, model.scheme, &model.newton(), exaggeration).map_err(|e| e.to_string())?;
+            let files = dest.write(&fig, "shape", json)?;
+            if json {
+                let v = serde_json::json!({
+                    "files": files,
+                    "exaggeration": exaggeration,
+                    "linear_base_u_m": fig.linear[0],
+                    "nonlinear_base_u_m": fig.nonlinear[0],
+                });
+                out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+            }
+        }
+        Command::Campbell { model, speed, count, base, out: dest, json } => {
+            if count == 0 || count > 200 {
+                return Err(format!("--count = {count} must be in [1, 200]"));
+            }
+            let speeds = speed.speeds()?;
+            let p = model.checked_params()?;
+            let bar = dest.progress(2 * speeds.len(), "Campbell");
+            let fig = CampbellFigure::compute(&p, model.scheme, &model.newton(), &speeds, count, base, &|| bar.inc(1))
+                .map_err(|e| e.to_string())?;
+            bar.finish_and_clear();
+            let files = dest.write(&fig, "campbell", json)?;
+            if json {
+                let v = serde_json::json!({
+                    "files": files,
+                    "undeformed": fig.panels[0].points,
+                    "loaded": fig.panels[1].points,
+                });
+                out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
+            }
+        }
+        Command::FrfMap { model, freq, loss_factor, alpha_m, beta_k, speed, out: dest, json } => {
+            let freqs = freq.frequencies()?;
+            let speeds = speed.speeds()?;
+            let p = model.checked_params()?;
+            let damping = Damping { loss_factor, alpha_m, beta_k };
+            damping.validate().map_err(|e| e.to_string())?;
+            let bar = dest.progress(speeds.len(), "FRF map");
+            let fig =
+                FrfMapFigure::compute(&p, model.scheme, &model.newton(), &speeds, &freqs, &damping, &|| bar.inc(1))
+                    .map_err(|e| e.to_string())?;
+            bar.finish_and_clear();
+            let files = dest.write(&fig, "frf-map", json)?;
+            if json {
+                let rows: Vec<_> = fig
+                    .speeds
+                    .iter()
+                    .zip(&fig.map)
+                    .map(|(omega, row)| {
+                        let peak = row.iter().max_by(|a, b| a.zz().norm().total_cmp(&b.zz().norm()));
+                        serde_json::json!({
+                            "omega_rad_s": omega,
+                            "zz_peak_hz": peak.map(|p| p.frequency_hz),
+                            "zz_peak_db": peak.map(|p| db(p.zz().norm())),
+                        })
+                    })
+                    .collect();
+                let v = serde_json::json!({ "files": files, "speeds": rows });
+                out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
             }
         }
         Command::Road { road, run, omega, radius } => {
@@ -626,11 +957,13 @@ fn main() -> ExitCode {
                     ExitCode::SUCCESS
                 };
             }
-            // One line: clap's first line, without the usage block.
+            // One line: clap's message up to the usage block, its lines joined.
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments").trim();
-            let first = first.strip_prefix("error: ").unwrap_or(first);
-            eprintln!("ringtire: error: {first}");
+            let message: Vec<&str> =
+                text.lines().map(str::trim).take_while(|l| !l.is_empty() && !l.starts_with("Usage:")).collect();
+            let message = if message.is_empty() { "invalid arguments".to_string() } else { message.join(" ") };
+            let message = message.strip_prefix("error: ").unwrap_or(&message);
+            eprintln!("ringtire: error: {message}");
             return ExitCode::from(2);
         }
     };

@@ -9,6 +9,9 @@ use std::process::Command;
 
 use fmi2_cs::{Causality, ModelDescription, ScalarVariable, VarType, model_description_xml};
 
+pub mod docs;
+pub use docs::DocFigure;
+
 /// What it takes to package one FMU.
 pub struct FmuSpec {
     pub description: &'static ModelDescription,
@@ -19,6 +22,8 @@ pub struct FmuSpec {
     pub documentation: &'static str,
     /// Where the checked-in model description lives, relative to the workspace root.
     pub checked_in_description: &'static str,
+    /// Pictures drawn at packaging time into `documentation/` and shown by `index.html`.
+    pub figures: &'static [DocFigure],
 }
 
 /// The RingTire FMU.
@@ -29,6 +34,7 @@ pub fn ringtire() -> FmuSpec {
         cdylib_name: "ringtire_cdylib",
         documentation: ringtire_fmu::documentation::PROSE,
         checked_in_description: "modelDescription/modelDescription.xml",
+        figures: &DocFigure::ALL,
     }
 }
 
@@ -40,6 +46,7 @@ pub fn quarter_car() -> FmuSpec {
         cdylib_name: "quarter_car_cdylib",
         documentation: quarter_car_fmu::documentation::PROSE,
         checked_in_description: "modelDescription/QuarterCar/modelDescription.xml",
+        figures: &[],
     }
 }
 
@@ -154,6 +161,22 @@ pub fn documentation_html(spec: &FmuSpec) -> String {
         guid = d.guid(),
     );
     html.push_str(spec.documentation);
+    if !spec.figures.is_empty() {
+        html.push_str("\n<h2>Analysis of the default parameters</h2>\n");
+        for f in spec.figures {
+            let _ = write!(
+                html,
+                "<figure>\n<img src=\"{stem}.png\" alt=\"{caption}\" style=\"max-width: 100%\">\n\
+                 <figcaption>{caption}</figcaption>\n</figure>\n",
+                stem = f.stem(),
+                caption = escape(f.caption()),
+            );
+        }
+        html.push_str(
+            "<p>Drawn with the <code>ringtire</code> command line (<code>ringtire campbell</code>, \
+             <code>ringtire frf --plot</code>), which also writes the CSV behind each picture.</p>\n",
+        );
+    }
     html.push_str(
         "\n<h2>Variables</h2>\n<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th>\
          <th>unit</th><th>start</th><th>range</th><th>description</th></tr>\n",
@@ -175,7 +198,8 @@ pub fn documentation_html(spec: &FmuSpec) -> String {
     html
 }
 
-/// Writes `<out_dir>/<modelIdentifier>.fmu` from the shared library at `library`.
+/// Writes `<out_dir>/<modelIdentifier>.fmu` from the shared library at `library`, with the
+/// documentation's pictures drawn now (the same bytes every time: the zip is deterministic).
 pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     let xml = model_description(spec)?;
     let so = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
@@ -190,11 +214,17 @@ pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathB
         .last_modified_time(zip::DateTime::default())
         .unix_permissions(0o644);
     let doc = documentation_html(spec);
-    let entries: [(String, &[u8], u32); 3] = [
+    let pictures = spec
+        .figures
+        .iter()
+        .map(|f| Ok((format!("documentation/{}.png", f.stem()), f.png()?)))
+        .collect::<Result<Vec<(String, Vec<u8>)>, String>>()?;
+    let mut entries: Vec<(String, &[u8], u32)> = vec![
         ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
         (format!("binaries/linux64/{id}.so"), &so, 0o755),
         ("documentation/index.html".into(), doc.as_bytes(), 0o644),
     ];
+    entries.extend(pictures.iter().map(|(name, png)| (name.clone(), png.as_slice(), 0o644)));
     for (name, data, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode)).map_err(|e| format!("zip {name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;

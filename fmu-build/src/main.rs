@@ -4,6 +4,7 @@
 //! cargo run -p fmu-build --release                            # build and package
 //! cargo run -p fmu-build --release -- --out DIR               # another output directory
 //! cargo run -p fmu-build --release -- --write-model-description  # refresh modelDescription/
+//! cargo run -p fmu-build --release -- --write-docs            # refresh docs/campbell.svg, docs/frf.svg
 //! ```
 
 use std::path::PathBuf;
@@ -12,13 +13,15 @@ use std::process::ExitCode;
 fn run() -> Result<(), String> {
     let mut out = fmu_build::target_dir().join("fmu");
     let mut write_description = false;
+    let mut write_docs = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
             "--write-model-description" => write_description = true,
+            "--write-docs" => write_docs = true,
             "-h" | "--help" => {
-                println!("usage: fmu-build [--out DIR] [--write-model-description]");
+                println!("usage: fmu-build [--out DIR] [--write-model-description] [--write-docs]");
                 return Ok(());
             }
             other => return Err(format!("unknown argument `{other}` (see --help)")),
@@ -40,6 +43,15 @@ fn run() -> Result<(), String> {
                 "warning: {} differs from the generated model description; refresh it with --write-model-description",
                 checked_in.display()
             );
+        }
+    }
+    if write_docs {
+        let dir = root.join("docs");
+        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for f in fmu_build::DocFigure::ALL {
+            let path = dir.join(format!("{}.svg", f.stem()));
+            std::fs::write(&path, f.svg()?).map_err(|e| format!("{}: {e}", path.display()))?;
+            println!("wrote {}", path.display());
         }
     }
     let libraries = fmu_build::build_libraries(&specs)?;
