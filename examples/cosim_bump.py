@@ -13,7 +13,6 @@ Run with ./scripts/cosim (which builds the FMUs, the CLI and the Python environm
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,14 +37,11 @@ def main() -> int:
         tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
     )
     try:
-        _, road = rc.road_samples(sc, args.step)
-        t0 = time.perf_counter()
-        hist = rc.run_fmpy(sc, args.step, scheme=args.scheme, road=road)
-        wall = time.perf_counter() - t0
-        ref, summary = rc.monolithic(sc, args.step)
+        run = rc.run_scenario(sc, args.step, scheme=args.scheme)
     except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    road, hist, ref, summary, wall = run.road, run.cosim, run.reference, run.summary, run.wall_s
 
     v = 100.0 * 0.285
     print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}), h = {args.step:g} s, "

@@ -13,7 +13,6 @@ Run with ./scripts/cosim, or
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -44,14 +43,11 @@ def main() -> int:
         tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
     )
     try:
-        _, road = rc.road_samples(sc, args.step)
-        t0 = time.perf_counter()
-        hist = rc.run_fmpy(sc, args.step, scheme=args.scheme, road=road)
-        wall = time.perf_counter() - t0
-        ref, _ = rc.monolithic(sc, args.step)
+        run = rc.run_scenario(sc, args.step, scheme=args.scheme)
     except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
+    road, hist, ref, wall = run.road, run.cosim, run.reference, run.wall_s
 
     v = 100.0 * 0.285
     print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}), h = {args.step:g} s, "

@@ -48,6 +48,7 @@ import math
 import shutil
 import subprocess
 import tempfile
+import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Dict, List, Mapping, Optional, Sequence, Tuple
@@ -798,6 +799,28 @@ def body_and_wheel_hop_modes(history: History, t_free: float) -> Tuple[Mode, Mod
 
 # ------------------------------------------------------------------------------------------------
 # Reporting
+
+
+@dataclass
+class ScenarioRun:
+    """A co-simulation of a scenario with its monolithic reference (see `run_scenario`)."""
+
+    road: np.ndarray
+    cosim: History
+    reference: History
+    summary: dict
+    wall_s: float
+
+
+def run_scenario(scenario: Scenario, step: float, scheme: str = "jacobi") -> ScenarioRun:
+    """Co-simulates `scenario` with the fmpy master at communication step `step` and runs the
+    monolithic reference on the same road samples (the examples' common part)."""
+    _, road = road_samples(scenario, step)
+    t0 = time.perf_counter()
+    cosim = run_fmpy(scenario, step, scheme=scheme, road=road)
+    wall = time.perf_counter() - t0
+    reference, summary = monolithic(scenario, step)
+    return ScenarioRun(road, cosim, reference, summary, wall)
 
 
 def peak_errors(cosim: History, reference: History, load: float) -> Dict[str, float]:
