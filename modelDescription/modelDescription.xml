@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{0ddf1d6c-9f15-92e0-c70a-4bc96829f9c6}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{757d742f-0356-89bb-350f-74ebf372ea66}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingTire" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -39,6 +39,44 @@
       <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="AngularVelocity">
+      <Real quantity="AngularVelocity" unit="rad/s"/>
+    </SimpleType>
+    <SimpleType name="Damping">
+      <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="Density">
+      <Real quantity="Density" unit="kg/m3"/>
+    </SimpleType>
+    <SimpleType name="Energy">
+      <Real quantity="Energy" unit="J"/>
+    </SimpleType>
+    <SimpleType name="Force">
+      <Real quantity="Force" unit="N"/>
+    </SimpleType>
+    <SimpleType name="InverseTime">
+      <Real quantity="InverseTime" unit="1/s"/>
+    </SimpleType>
+    <SimpleType name="Length">
+      <Real quantity="Length" unit="m"/>
+    </SimpleType>
+    <SimpleType name="Pressure">
+      <Real quantity="Pressure" unit="Pa"/>
+    </SimpleType>
+    <SimpleType name="Ratio">
+      <Real quantity="Ratio" unit="1"/>
+    </SimpleType>
+    <SimpleType name="SidewallStiffness">
+      <Real quantity="StiffnessPerLength" unit="N/m2"/>
+    </SimpleType>
+    <SimpleType name="Stiffness">
+      <Real quantity="TranslationalStiffness" unit="N/m"/>
+    </SimpleType>
+    <SimpleType name="Time">
+      <Real quantity="Time" unit="s"/>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logInit" description="Stationary solve and linearisation at initialisation"/>
     <Category name="logStep" description="Time-step sizes and factorisations"/>
@@ -52,71 +90,71 @@
   <ModelVariables>
     <!-- index="1" -->
     <ScalarVariable name="E" valueReference="0" description="Young modulus of the tread ring" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="100000.0" max="1000000000000.0" start="2661100000.0"/>
+      <Real declaredType="Pressure" min="100000.0" max="1000000000000.0" start="2661100000.0"/>
     </ScalarVariable>
     <!-- index="2" -->
     <ScalarVariable name="rho" valueReference="1" description="Density of the tread ring" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="1.0" max="100000.0" start="1160.7"/>
+      <Real declaredType="Density" min="1.0" max="100000.0" start="1160.7"/>
     </ScalarVariable>
     <!-- index="3" -->
     <ScalarVariable name="R" valueReference="2" description="Radius of the ring&apos;s neutral fibre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.01" max="10.0" start="0.285"/>
+      <Real declaredType="Length" min="0.01" max="10.0" start="0.285"/>
     </ScalarVariable>
     <!-- index="4" -->
     <ScalarVariable name="thickness" valueReference="3" description="Thickness e of the tread beam (0 &lt; e &lt;= R/2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" max="5.0" start="0.01"/>
+      <Real declaredType="Length" min="0.0" max="5.0" start="0.01"/>
     </ScalarVariable>
     <!-- index="5" -->
     <ScalarVariable name="width" valueReference="4" description="Width b of the tread beam (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" max="10.0" start="0.085"/>
+      <Real declaredType="Length" min="0.0" max="10.0" start="0.085"/>
     </ScalarVariable>
     <!-- index="6" -->
     <ScalarVariable name="nu" valueReference="5" description="Poisson coefficient (shear modulus G = E / (2 (1 + nu)))" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="-0.99" max="0.5" start="0.3"/>
+      <Real declaredType="Ratio" min="-0.99" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index="7" -->
     <ScalarVariable name="kR" valueReference="6" description="Radial sidewall stiffness per unit length of ring (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m2" min="0.0" max="1000000000000.0" start="4350000.0"/>
+      <Real declaredType="SidewallStiffness" min="0.0" max="1000000000000.0" start="4350000.0"/>
     </ScalarVariable>
     <!-- index="8" -->
     <ScalarVariable name="kTheta" valueReference="7" description="Tangential sidewall stiffness per unit length of ring (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m2" min="0.0" max="1000000000000.0" start="319000.0"/>
+      <Real declaredType="SidewallStiffness" min="0.0" max="1000000000000.0" start="319000.0"/>
     </ScalarVariable>
     <!-- index="9" -->
     <ScalarVariable name="pressure" valueReference="8" description="Inflation pressure (follower load p * width)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0.0" max="10000000.0" start="250000.0"/>
+      <Real declaredType="Pressure" min="0.0" max="10000000.0" start="250000.0"/>
     </ScalarVariable>
     <!-- index="10" -->
     <ScalarVariable name="Omega" valueReference="9" description="Rotation speed; positive rolls forward (+x), road speed Omega * R" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="-10000.0" max="10000.0" start="100.0"/>
+      <Real declaredType="AngularVelocity" min="-10000.0" max="10000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index="11" -->
     <ScalarVariable name="load" valueReference="10" description="Vehicle load: stationary vertical force at the base (the paper&apos;s 250 kg)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" max="100000000.0" start="2452.5"/>
+      <Real declaredType="Force" min="0.0" max="100000000.0" start="2452.5"/>
     </ScalarVariable>
     <!-- index="12" -->
     <ScalarVariable name="alphaM" valueReference="11" description="Rayleigh damping, mass-proportional coefficient (0 with betaK = 0: the paper&apos;s undamped model)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" max="1000000.0" start="10.0"/>
+      <Real declaredType="InverseTime" min="0.0" max="1000000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index="13" -->
     <ScalarVariable name="betaK" valueReference="12" description="Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="2e-5"/>
+      <Real declaredType="Time" min="0.0" max="1.0" start="2e-5"/>
     </ScalarVariable>
     <!-- index="14" -->
     <ScalarVariable name="newmarkBeta" valueReference="13" description="Newmark beta (integrator = 1); unconditionally stable for 2 beta &gt;= gamma &gt;= 1/2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1.0" start="0.25"/>
+      <Real declaredType="Ratio" min="0.0" max="1.0" start="0.25"/>
     </ScalarVariable>
     <!-- index="15" -->
     <ScalarVariable name="newmarkGamma" valueReference="14" description="Newmark gamma (integrator = 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.5" max="2.0" start="0.5"/>
+      <Real declaredType="Ratio" min="0.5" max="2.0" start="0.5"/>
     </ScalarVariable>
     <!-- index="16" -->
     <ScalarVariable name="maxStep" valueReference="15" description="Largest internal time step; a communication step is split into equal sub-steps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-9" max="1.0" start="0.0001"/>
+      <Real declaredType="Time" min="1e-9" max="1.0" start="0.0001"/>
     </ScalarVariable>
     <!-- index="17" -->
     <ScalarVariable name="rhoInf" valueReference="16" description="High-frequency spectral radius of generalised-alpha (integrator = 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1" min="0.0" max="1.0" start="0.9"/>
+      <Real declaredType="Ratio" min="0.0" max="1.0" start="0.9"/>
     </ScalarVariable>
     <!-- index="18" -->
     <ScalarVariable name="contact" valueReference="54" description="Base condition: 1 prescribed base force (baseFx, baseFz; the paper&apos;s), 2 road (contact spring and damper on roadZ; cannot pull)" causality="parameter" variability="fixed" initial="exact">
@@ -124,11 +162,11 @@
     </ScalarVariable>
     <!-- index="19" -->
     <ScalarVariable name="kContact" valueReference="17" description="Road contact stiffness between the base node and the road (contact = 2; &gt; 0)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0.0" max="1000000000000.0" start="2000000.0"/>
+      <Real declaredType="Stiffness" min="0.0" max="1000000000000.0" start="2000000.0"/>
     </ScalarVariable>
     <!-- index="20" -->
     <ScalarVariable name="cContact" valueReference="18" description="Road contact damping (contact = 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0.0" max="1000000000.0" start="50.0"/>
+      <Real declaredType="Damping" min="0.0" max="1000000000.0" start="50.0"/>
     </ScalarVariable>
     <!-- index="21" -->
     <ScalarVariable name="nodes" valueReference="50" description="Number of nodes on the circumference" causality="parameter" variability="fixed" initial="exact">
@@ -148,71 +186,71 @@
     </ScalarVariable>
     <!-- index="25" -->
     <ScalarVariable name="baseFx" valueReference="20" description="Dynamic contact force at the base, x (forward)" causality="input" variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real declaredType="Force" start="0.0"/>
     </ScalarVariable>
     <!-- index="26" -->
     <ScalarVariable name="baseFz" valueReference="21" description="Dynamic contact force at the base, z (up)" causality="input" variability="continuous">
-      <Real unit="N" start="0.0"/>
+      <Real declaredType="Force" start="0.0"/>
     </ScalarVariable>
     <!-- index="27" -->
     <ScalarVariable name="hubX" valueReference="22" description="Wheel-centre displacement from its stationary position, x (forward)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
     <!-- index="28" -->
     <ScalarVariable name="hubZ" valueReference="23" description="Wheel-centre displacement from its stationary position, z (up)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
     <!-- index="29" -->
     <ScalarVariable name="roadZ" valueReference="24" description="Road height under the contact point relative to its stationary level (contact = 2)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
     <!-- index="30" -->
     <ScalarVariable name="hubFx" valueReference="30" description="Total force of the ring on the wheel centre, x (forward)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+      <Real declaredType="Force"/>
     </ScalarVariable>
     <!-- index="31" -->
     <ScalarVariable name="hubFz" valueReference="31" description="Total force of the ring on the wheel centre, z (up); equals load at rest" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+      <Real declaredType="Force"/>
     </ScalarVariable>
     <!-- index="32" -->
     <ScalarVariable name="baseU" valueReference="32" description="Total radial displacement of the base node (positive outwards, i.e. down)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="33" -->
     <ScalarVariable name="baseW" valueReference="33" description="Total tangential displacement of the base node (positive along the material flow, i.e. backwards)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="34" -->
     <ScalarVariable name="energy" valueReference="34" description="Mechanical energy of the vibration about the stationary state" causality="output" variability="continuous" initial="calculated">
-      <Real unit="J"/>
+      <Real declaredType="Energy"/>
     </ScalarVariable>
     <!-- index="35" -->
     <ScalarVariable name="contactForce" valueReference="35" description="Vertical contact force on the base: road contact force (&gt;= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1" causality="output" variability="continuous" initial="calculated">
-      <Real unit="N"/>
+      <Real declaredType="Force"/>
     </ScalarVariable>
     <!-- index="36" -->
     <ScalarVariable name="staticBaseU" valueReference="40" description="Stationary radial displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="37" -->
     <ScalarVariable name="staticBaseW" valueReference="41" description="Stationary tangential displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="38" -->
     <ScalarVariable name="staticHubFz" valueReference="42" description="Stationary vertical wheel-centre force (equals load for the staggered scheme)" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="N"/>
+      <Real declaredType="Force"/>
     </ScalarVariable>
     <!-- index="39" -->
     <ScalarVariable name="verticalStiffness" valueReference="43" description="Static vertical stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="N/m"/>
+      <Real declaredType="Stiffness"/>
     </ScalarVariable>
     <!-- index="40" -->
     <ScalarVariable name="longitudinalStiffness" valueReference="44" description="Static longitudinal stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="N/m"/>
+      <Real declaredType="Stiffness"/>
     </ScalarVariable>
     <!-- index="41" -->
     <ScalarVariable name="newtonResidual" valueReference="45" description="Final residual of the stationary solve, relative to the applied force scale" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="1"/>
+      <Real declaredType="Ratio"/>
     </ScalarVariable>
     <!-- index="42" -->
     <ScalarVariable name="newtonIterations" valueReference="53" description="Newton iterations of the stationary solve" causality="calculatedParameter" variability="fixed" initial="calculated">

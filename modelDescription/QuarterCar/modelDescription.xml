@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuarterCar" guid="{7ce1524f-ac6b-06c9-aad3-f797c88c2a9f}" description="Quarter car (sprung and unsprung mass, suspension spring and damper) driven by the tyre&apos;s wheel-centre force" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuarterCar" guid="{5176482b-7de7-0b1e-4ab9-d681c74bdbdf}" description="Quarter car (sprung and unsprung mass, suspension spring and damper) driven by the tyre&apos;s wheel-centre force" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuarterCar" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
@@ -24,6 +24,29 @@
       <BaseUnit m="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Acceleration">
+      <Real quantity="Acceleration" unit="m/s2"/>
+    </SimpleType>
+    <SimpleType name="Damping">
+      <Real quantity="TranslationalDampingConstant" unit="N.s/m"/>
+    </SimpleType>
+    <SimpleType name="Force">
+      <Real quantity="Force" unit="N"/>
+    </SimpleType>
+    <SimpleType name="Length">
+      <Real quantity="Length" unit="m"/>
+    </SimpleType>
+    <SimpleType name="Mass">
+      <Real quantity="Mass" unit="kg"/>
+    </SimpleType>
+    <SimpleType name="Stiffness">
+      <Real quantity="TranslationalStiffness" unit="N/m"/>
+    </SimpleType>
+    <SimpleType name="Time">
+      <Real quantity="Time" unit="s"/>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages with status fmi2Warning (reported when enabled)"/>
     <Category name="logStatusDiscard" description="Messages with status fmi2Discard (always reported)"/>
@@ -35,51 +58,51 @@
   <ModelVariables>
     <!-- index="1" -->
     <ScalarVariable name="ms" valueReference="0" description="Sprung mass (body share of this corner)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.001" max="1000000.0" start="210.0"/>
+      <Real declaredType="Mass" min="0.001" max="1000000.0" start="210.0"/>
     </ScalarVariable>
     <!-- index="2" -->
     <ScalarVariable name="mu" valueReference="1" description="Unsprung mass (wheel and axle, without the tyre ring)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.001" max="1000000.0" start="40.0"/>
+      <Real declaredType="Mass" min="0.001" max="1000000.0" start="40.0"/>
     </ScalarVariable>
     <!-- index="3" -->
     <ScalarVariable name="ks" valueReference="2" description="Suspension stiffness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/m" min="0.0" max="1000000000.0" start="16000.0"/>
+      <Real declaredType="Stiffness" min="0.0" max="1000000000.0" start="16000.0"/>
     </ScalarVariable>
     <!-- index="4" -->
     <ScalarVariable name="cs" valueReference="3" description="Suspension damping" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0.0" max="100000000.0" start="1000.0"/>
+      <Real declaredType="Damping" min="0.0" max="100000000.0" start="1000.0"/>
     </ScalarVariable>
     <!-- index="5" -->
     <ScalarVariable name="g" valueReference="4" description="Gravity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0.0" max="100.0" start="9.81"/>
+      <Real declaredType="Acceleration" min="0.0" max="100.0" start="9.81"/>
     </ScalarVariable>
     <!-- index="6" -->
     <ScalarVariable name="maxStep" valueReference="5" description="Largest internal time step; a communication step is split into equal sub-steps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-9" max="1.0" start="0.0001"/>
+      <Real declaredType="Time" min="1e-9" max="1.0" start="0.0001"/>
     </ScalarVariable>
     <!-- index="7" -->
     <ScalarVariable name="hubFz" valueReference="10" description="Vertical force of the tyre on the wheel centre (up); (ms + mu) g at static equilibrium" causality="input" variability="continuous">
-      <Real unit="N" start="2452.5"/>
+      <Real declaredType="Force" start="2452.5"/>
     </ScalarVariable>
     <!-- index="8" -->
     <ScalarVariable name="hubZ" valueReference="20" description="Wheel-centre displacement from static equilibrium (up); no direct dependence on hubFz" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="9" -->
     <ScalarVariable name="bodyZ" valueReference="21" description="Body displacement from static equilibrium (up)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="10" -->
     <ScalarVariable name="bodyAcc" valueReference="22" description="Body acceleration (up)" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m/s2"/>
+      <Real declaredType="Acceleration"/>
     </ScalarVariable>
     <!-- index="11" -->
     <ScalarVariable name="suspensionTravel" valueReference="23" description="Suspension compression from static equilibrium, hubZ - bodyZ" causality="output" variability="continuous" initial="calculated">
-      <Real unit="m"/>
+      <Real declaredType="Length"/>
     </ScalarVariable>
     <!-- index="12" -->
     <ScalarVariable name="staticHubFz" valueReference="30" description="Wheel-centre force at static equilibrium, (ms + mu) g: the tyre&apos;s load" causality="calculatedParameter" variability="fixed" initial="calculated">
-      <Real unit="N"/>
+      <Real declaredType="Force"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

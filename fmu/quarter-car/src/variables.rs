@@ -2,7 +2,7 @@
 
 use fmi2_cs::{
     BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
-    UnitDefinition, Variability as V,
+    TypeDefinition, UnitDefinition, Variability as V,
 };
 
 /// Real value references.
@@ -23,6 +23,16 @@ pub mod real {
 
 use real as r;
 
+static TYPES: &[TypeDefinition] = &[
+    TypeDefinition::real("Acceleration").quantity("Acceleration").unit("m/s2"),
+    TypeDefinition::real("Damping").quantity("TranslationalDampingConstant").unit("N.s/m"),
+    TypeDefinition::real("Force").quantity("Force").unit("N"),
+    TypeDefinition::real("Length").quantity("Length").unit("m"),
+    TypeDefinition::real("Mass").quantity("Mass").unit("kg"),
+    TypeDefinition::real("Stiffness").quantity("TranslationalStiffness").unit("N/m"),
+    TypeDefinition::real("Time").quantity("Time").unit("s"),
+];
+
 static UNITS: &[UnitDefinition] = &[
     UnitDefinition::new("kg", BaseUnit::ONE.kg(1)),
     UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2)),
@@ -33,47 +43,48 @@ static UNITS: &[UnitDefinition] = &[
     UnitDefinition::new("m", BaseUnit::ONE.m(1)),
 ];
 
-const fn param(name: &'static str, vr: u32, unit: &'static str, start: f64, min: f64, max: f64) -> Var {
-    Var::real(name, vr, C::Parameter, V::Fixed).unit(unit).start(start).min(min).max(max)
+/// A fixed Real parameter of declared type `ty` (which carries the unit).
+const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {
+    Var::real(name, vr, C::Parameter, V::Fixed).declared_type(ty).start(start).min(min).max(max)
 }
 
 static MASSES_AND_GRAVITY: [u32; 3] = [r::MS, r::MU, r::G];
 
 static VARIABLES: &[Var] = &[
-    param("ms", r::MS, "kg", 210.0, 1e-3, 1e6).description("Sprung mass (body share of this corner)"),
-    param("mu", r::MU, "kg", 40.0, 1e-3, 1e6).description("Unsprung mass (wheel and axle, without the tyre ring)"),
-    param("ks", r::KS, "N/m", 16000.0, 0.0, 1e9).description("Suspension stiffness"),
-    param("cs", r::CS, "N.s/m", 1000.0, 0.0, 1e8).description("Suspension damping"),
-    param("g", r::G, "m/s2", 9.81, 0.0, 100.0).description("Gravity"),
-    param("maxStep", r::MAX_STEP, "s", 1e-4, 1e-9, 1.0)
+    param("ms", r::MS, "Mass", 210.0, 1e-3, 1e6).description("Sprung mass (body share of this corner)"),
+    param("mu", r::MU, "Mass", 40.0, 1e-3, 1e6).description("Unsprung mass (wheel and axle, without the tyre ring)"),
+    param("ks", r::KS, "Stiffness", 16000.0, 0.0, 1e9).description("Suspension stiffness"),
+    param("cs", r::CS, "Damping", 1000.0, 0.0, 1e8).description("Suspension damping"),
+    param("g", r::G, "Acceleration", 9.81, 0.0, 100.0).description("Gravity"),
+    param("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
     // The value set before fmi2DoStep(t, h) is reached at t + h (linear from the previous one).
     Var::real("hubFz", r::HUB_FZ, C::Input, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .start(2452.5)
         .description("Vertical force of the tyre on the wheel centre (up); (ms + mu) g at static equilibrium"),
     Var::real("hubZ", r::HUB_Z, C::Output, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Wheel-centre displacement from static equilibrium (up); no direct dependence on hubFz"),
     Var::real("bodyZ", r::BODY_Z, C::Output, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Body displacement from static equilibrium (up)"),
     Var::real("bodyAcc", r::BODY_ACC, C::Output, V::Continuous)
-        .unit("m/s2")
+        .declared_type("Acceleration")
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Body acceleration (up)"),
     Var::real("suspensionTravel", r::SUSPENSION_TRAVEL, C::Output, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Suspension compression from static equilibrium, hubZ - bodyZ"),
     Var::real("staticHubFz", r::STATIC_HUB_FZ, C::CalculatedParameter, V::Fixed)
-        .unit("N")
+        .declared_type("Force")
         .initially_depends_on(&MASSES_AND_GRAVITY)
         .description("Wheel-centre force at static equilibrium, (ms + mu) g: the tyre's load"),
 ];
@@ -88,6 +99,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription::new("QuarterCar", "
     .license("MIT OR Apache-2.0")
     .generation_tool(concat!("RingTire ", env!("CARGO_PKG_VERSION"), " (fmi2-cs)"))
     .units(UNITS)
+    .types(TYPES)
     .default_experiment(DefaultExperiment {
         start_time: Some(0.0),
         stop_time: Some(1.0),

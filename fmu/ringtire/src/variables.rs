@@ -4,7 +4,7 @@
 
 use fmi2_cs::{
     BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription,
-    ScalarVariable as Var, UnitDefinition, Variability as V,
+    ScalarVariable as Var, TypeDefinition, UnitDefinition, Variability as V,
 };
 
 /// Real value references.
@@ -69,6 +69,21 @@ use boolean as b;
 use integer as i;
 use real as r;
 
+static TYPES: &[TypeDefinition] = &[
+    TypeDefinition::real("AngularVelocity").quantity("AngularVelocity").unit("rad/s"),
+    TypeDefinition::real("Damping").quantity("TranslationalDampingConstant").unit("N.s/m"),
+    TypeDefinition::real("Density").quantity("Density").unit("kg/m3"),
+    TypeDefinition::real("Energy").quantity("Energy").unit("J"),
+    TypeDefinition::real("Force").quantity("Force").unit("N"),
+    TypeDefinition::real("InverseTime").quantity("InverseTime").unit("1/s"),
+    TypeDefinition::real("Length").quantity("Length").unit("m"),
+    TypeDefinition::real("Pressure").quantity("Pressure").unit("Pa"),
+    TypeDefinition::real("Ratio").quantity("Ratio").unit("1"),
+    TypeDefinition::real("SidewallStiffness").quantity("StiffnessPerLength").unit("N/m2"),
+    TypeDefinition::real("Stiffness").quantity("TranslationalStiffness").unit("N/m"),
+    TypeDefinition::real("Time").quantity("Time").unit("s"),
+];
+
 static UNITS: &[UnitDefinition] = &[
     UnitDefinition::new("Pa", BaseUnit::ONE.kg(1).m(-1).s(-2)),
     UnitDefinition::new("N/m2", BaseUnit::ONE.kg(1).m(-1).s(-2)),
@@ -119,39 +134,40 @@ static DEPENDS_STATIONARY: [u32; 14] = STATIONARY;
 static DEPENDS_CONTACT: [u32; 5] = [r::LOAD, r::K_CONTACT, i::CONTACT, r::ROAD_Z, r::BASE_FZ];
 static DEPENDS_STATIONARY_AND_HUB: [u32; 16] = with_hub_inputs();
 
-const fn param(name: &'static str, vr: u32, unit: &'static str, start: f64, min: f64, max: f64) -> Var {
-    Var::real(name, vr, C::Parameter, V::Fixed).unit(unit).start(start).min(min).max(max)
+/// A fixed Real parameter of declared type `ty` (which carries the unit).
+const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {
+    Var::real(name, vr, C::Parameter, V::Fixed).declared_type(ty).start(start).min(min).max(max)
 }
 
 static VARIABLES: &[Var] = &[
     // Ring parameters: Table 2 of the paper.
-    param("E", r::E, "Pa", 2.6611e9, 1e5, 1e12).description("Young modulus of the tread ring"),
-    param("rho", r::RHO, "kg/m3", 1160.7, 1.0, 1e5).description("Density of the tread ring"),
-    param("R", r::R, "m", 0.285, 0.01, 10.0).description("Radius of the ring's neutral fibre"),
-    param("thickness", r::THICKNESS, "m", 0.01, 0.0, 5.0).description("Thickness e of the tread beam (0 < e <= R/2)"),
-    param("width", r::WIDTH, "m", 0.085, 0.0, 10.0).description("Width b of the tread beam (> 0)"),
-    param("nu", r::NU, "1", 0.3, -0.99, 0.5).description("Poisson coefficient (shear modulus G = E / (2 (1 + nu)))"),
-    param("kR", r::K_R, "N/m2", 4.35e6, 0.0, 1e12)
+    param("E", r::E, "Pressure", 2.6611e9, 1e5, 1e12).description("Young modulus of the tread ring"),
+    param("rho", r::RHO, "Density", 1160.7, 1.0, 1e5).description("Density of the tread ring"),
+    param("R", r::R, "Length", 0.285, 0.01, 10.0).description("Radius of the ring's neutral fibre"),
+    param("thickness", r::THICKNESS, "Length", 0.01, 0.0, 5.0).description("Thickness e of the tread beam (0 < e <= R/2)"),
+    param("width", r::WIDTH, "Length", 0.085, 0.0, 10.0).description("Width b of the tread beam (> 0)"),
+    param("nu", r::NU, "Ratio", 0.3, -0.99, 0.5).description("Poisson coefficient (shear modulus G = E / (2 (1 + nu)))"),
+    param("kR", r::K_R, "SidewallStiffness", 4.35e6, 0.0, 1e12)
         .description("Radial sidewall stiffness per unit length of ring (> 0)"),
-    param("kTheta", r::K_THETA, "N/m2", 3.19e5, 0.0, 1e12)
+    param("kTheta", r::K_THETA, "SidewallStiffness", 3.19e5, 0.0, 1e12)
         .description("Tangential sidewall stiffness per unit length of ring (> 0)"),
     // Load case.
-    param("pressure", r::PRESSURE, "Pa", 2.5e5, 0.0, 1e7).description("Inflation pressure (follower load p * width)"),
-    param("Omega", r::OMEGA, "rad/s", 100.0, -1e4, 1e4)
+    param("pressure", r::PRESSURE, "Pressure", 2.5e5, 0.0, 1e7).description("Inflation pressure (follower load p * width)"),
+    param("Omega", r::OMEGA, "AngularVelocity", 100.0, -1e4, 1e4)
         .description("Rotation speed; positive rolls forward (+x), road speed Omega * R"),
-    param("load", r::LOAD, "N", 2452.5, 0.0, 1e8)
+    param("load", r::LOAD, "Force", 2452.5, 0.0, 1e8)
         .description("Vehicle load: stationary vertical force at the base (the paper's 250 kg)"),
     // Damping and time integration.
-    param("alphaM", r::ALPHA_M, "1/s", 10.0, 0.0, 1e6)
+    param("alphaM", r::ALPHA_M, "InverseTime", 10.0, 0.0, 1e6)
         .description("Rayleigh damping, mass-proportional coefficient (0 with betaK = 0: the paper's undamped model)"),
-    param("betaK", r::BETA_K, "s", 2e-5, 0.0, 1.0)
+    param("betaK", r::BETA_K, "Time", 2e-5, 0.0, 1.0)
         .description("Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)"),
-    param("newmarkBeta", r::NEWMARK_BETA, "1", 0.25, 0.0, 1.0)
+    param("newmarkBeta", r::NEWMARK_BETA, "Ratio", 0.25, 0.0, 1.0)
         .description("Newmark beta (integrator = 1); unconditionally stable for 2 beta >= gamma >= 1/2"),
-    param("newmarkGamma", r::NEWMARK_GAMMA, "1", 0.5, 0.5, 2.0).description("Newmark gamma (integrator = 1)"),
-    param("maxStep", r::MAX_STEP, "s", 1e-4, 1e-9, 1.0)
+    param("newmarkGamma", r::NEWMARK_GAMMA, "Ratio", 0.5, 0.5, 2.0).description("Newmark gamma (integrator = 1)"),
+    param("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
-    param("rhoInf", r::RHO_INF, "1", 0.9, 0.0, 1.0)
+    param("rhoInf", r::RHO_INF, "Ratio", 0.9, 0.0, 1.0)
         .description("High-frequency spectral radius of generalised-alpha (integrator = 2)"),
     // Road contact (contact = 2).
     Var::integer("contact", i::CONTACT, C::Parameter, V::Fixed)
@@ -159,9 +175,9 @@ static VARIABLES: &[Var] = &[
         .min_integer(1)
         .max_integer(2)
         .description("Base condition: 1 prescribed base force (baseFx, baseFz; the paper's), 2 road (contact spring and damper on roadZ; cannot pull)"),
-    param("kContact", r::K_CONTACT, "N/m", 2e6, 0.0, 1e12)
+    param("kContact", r::K_CONTACT, "Stiffness", 2e6, 0.0, 1e12)
         .description("Road contact stiffness between the base node and the road (contact = 2; > 0)"),
-    param("cContact", r::C_CONTACT, "N.s/m", 50.0, 0.0, 1e9).description("Road contact damping (contact = 2)"),
+    param("cContact", r::C_CONTACT, "Damping", 50.0, 0.0, 1e9).description("Road contact damping (contact = 2)"),
     Var::integer("nodes", i::NODES, C::Parameter, V::Fixed)
         .start_integer(128)
         .min_integer(8)
@@ -183,81 +199,81 @@ static VARIABLES: &[Var] = &[
     // Inputs. Values set before fmi2DoStep(t, h) are reached at t + h, interpolated linearly
     // from the previous values: outputs at t do not depend on them (no direct feedthrough).
     Var::real("baseFx", r::BASE_FX, C::Input, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .start(0.0)
         .description("Dynamic contact force at the base, x (forward)"),
     Var::real("baseFz", r::BASE_FZ, C::Input, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .start(0.0)
         .description("Dynamic contact force at the base, z (up)"),
     Var::real("hubX", r::HUB_X, C::Input, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .start(0.0)
         .description("Wheel-centre displacement from its stationary position, x (forward)"),
     Var::real("hubZ", r::HUB_Z, C::Input, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .start(0.0)
         .description("Wheel-centre displacement from its stationary position, z (up)"),
     Var::real("roadZ", r::ROAD_Z, C::Input, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .start(0.0)
         .description("Road height under the contact point relative to its stationary level (contact = 2)"),
     // Outputs.
     Var::real("hubFx", r::HUB_FX, C::Output, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .depends_on(&[])
         .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
         .description("Total force of the ring on the wheel centre, x (forward)"),
     Var::real("hubFz", r::HUB_FZ, C::Output, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .depends_on(&[])
         .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
         .description("Total force of the ring on the wheel centre, z (up); equals load at rest"),
     Var::real("baseU", r::BASE_U, C::Output, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .depends_on(&[])
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Total radial displacement of the base node (positive outwards, i.e. down)"),
     Var::real("baseW", r::BASE_W, C::Output, V::Continuous)
-        .unit("m")
+        .declared_type("Length")
         .depends_on(&[])
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description(
             "Total tangential displacement of the base node (positive along the material flow, i.e. backwards)",
         ),
     Var::real("energy", r::ENERGY, C::Output, V::Continuous)
-        .unit("J")
+        .declared_type("Energy")
         .depends_on(&[])
         .initially_depends_on(&[])
         .description("Mechanical energy of the vibration about the stationary state"),
     Var::real("contactForce", r::CONTACT_FORCE, C::Output, V::Continuous)
-        .unit("N")
+        .declared_type("Force")
         .depends_on(&[])
         .initially_depends_on(&DEPENDS_CONTACT)
         .description("Vertical contact force on the base: road contact force (>= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1"),
     // Calculated parameters of the stationary state.
     Var::real("staticBaseU", r::STATIC_BASE_U, C::CalculatedParameter, V::Fixed)
-        .unit("m")
+        .declared_type("Length")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Stationary radial displacement of the base node"),
     Var::real("staticBaseW", r::STATIC_BASE_W, C::CalculatedParameter, V::Fixed)
-        .unit("m")
+        .declared_type("Length")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Stationary tangential displacement of the base node"),
     Var::real("staticHubFz", r::STATIC_HUB_FZ, C::CalculatedParameter, V::Fixed)
-        .unit("N")
+        .declared_type("Force")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Stationary vertical wheel-centre force (equals load for the staggered scheme)"),
     Var::real("verticalStiffness", r::VERTICAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
-        .unit("N/m")
+        .declared_type("Stiffness")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Static vertical stiffness at the contact point of the loaded, rotating tyre"),
     Var::real("longitudinalStiffness", r::LONGITUDINAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
-        .unit("N/m")
+        .declared_type("Stiffness")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Static longitudinal stiffness at the contact point of the loaded, rotating tyre"),
     Var::real("newtonResidual", r::NEWTON_RESIDUAL, C::CalculatedParameter, V::Fixed)
-        .unit("1")
+        .declared_type("Ratio")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Final residual of the stationary solve, relative to the applied force scale"),
     Var::integer("newtonIterations", i::NEWTON_ITERATIONS, C::CalculatedParameter, V::Fixed)
@@ -281,6 +297,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription::new("RingTire", "Ri
     .license("MIT OR Apache-2.0")
     .generation_tool(concat!("RingTire ", env!("CARGO_PKG_VERSION"), " (fmi2-cs)"))
     .units(UNITS)
+    .types(TYPES)
     .log_categories(LOG_CATEGORIES)
     .default_experiment(DefaultExperiment {
         start_time: Some(0.0),
