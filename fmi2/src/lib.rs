@@ -65,6 +65,7 @@ mod export;
 mod instance;
 pub mod logging;
 pub mod model;
+pub mod si;
 mod state;
 pub mod store;
 pub mod types;

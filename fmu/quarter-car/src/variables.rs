@@ -1,7 +1,8 @@
 //! The QuarterCar variable table: the one source of truth for its model description.
 
+use fmi2_cs::si::{types, unit};
 use fmi2_cs::{
-    BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
+    Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
     TypeDefinition, UnitDefinition, Variability as V,
 };
 
@@ -23,25 +24,11 @@ pub mod real {
 
 use real as r;
 
-static TYPES: &[TypeDefinition] = &[
-    TypeDefinition::real("Acceleration").quantity("Acceleration").unit("m/s2"),
-    TypeDefinition::real("Damping").quantity("TranslationalDampingConstant").unit("N.s/m"),
-    TypeDefinition::real("Force").quantity("Force").unit("N"),
-    TypeDefinition::real("Length").quantity("Length").unit("m"),
-    TypeDefinition::real("Mass").quantity("Mass").unit("kg"),
-    TypeDefinition::real("Stiffness").quantity("TranslationalStiffness").unit("N/m"),
-    TypeDefinition::real("Time").quantity("Time").unit("s"),
-];
+static TYPES: &[TypeDefinition] =
+    &[types::ACCELERATION, types::DAMPING, types::FORCE, types::LENGTH, types::MASS, types::STIFFNESS, types::TIME];
 
-static UNITS: &[UnitDefinition] = &[
-    UnitDefinition::new("kg", BaseUnit::ONE.kg(1)),
-    UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2)),
-    UnitDefinition::new("N.s/m", BaseUnit::ONE.kg(1).s(-1)),
-    UnitDefinition::new("m/s2", BaseUnit::ONE.m(1).s(-2)),
-    UnitDefinition::new("s", BaseUnit::ONE.s(1)),
-    UnitDefinition::new("N", BaseUnit::ONE.kg(1).m(1).s(-2)),
-    UnitDefinition::new("m", BaseUnit::ONE.m(1)),
-];
+static UNITS: &[UnitDefinition] =
+    &[unit::KG, unit::N_PER_M, unit::N_S_PER_M, unit::M_PER_S2, unit::S, unit::N, unit::M];
 
 /// A fixed Real parameter of declared type `ty` (which carries the unit).
 const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {

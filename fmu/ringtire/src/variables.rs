@@ -2,9 +2,10 @@
 //! causalities and start values. The model description (`modelDescription.xml`) and the
 //! FMU's documentation are generated from it.
 
+use fmi2_cs::si::{types, unit};
 use fmi2_cs::{
-    BaseUnit, Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription,
-    ScalarVariable as Var, TypeDefinition, UnitDefinition, Variability as V,
+    Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription, ScalarVariable as Var,
+    TypeDefinition, UnitDefinition, Variability as V,
 };
 
 /// Real value references.
@@ -70,33 +71,33 @@ use integer as i;
 use real as r;
 
 static TYPES: &[TypeDefinition] = &[
-    TypeDefinition::real("AngularVelocity").quantity("AngularVelocity").unit("rad/s"),
-    TypeDefinition::real("Damping").quantity("TranslationalDampingConstant").unit("N.s/m"),
-    TypeDefinition::real("Density").quantity("Density").unit("kg/m3"),
-    TypeDefinition::real("Energy").quantity("Energy").unit("J"),
-    TypeDefinition::real("Force").quantity("Force").unit("N"),
-    TypeDefinition::real("InverseTime").quantity("InverseTime").unit("1/s"),
-    TypeDefinition::real("Length").quantity("Length").unit("m"),
-    TypeDefinition::real("Pressure").quantity("Pressure").unit("Pa"),
-    TypeDefinition::real("Ratio").quantity("Ratio").unit("1"),
+    types::ANGULAR_VELOCITY,
+    types::DAMPING,
+    types::DENSITY,
+    types::ENERGY,
+    types::FORCE,
+    types::INVERSE_TIME,
+    types::LENGTH,
+    types::PRESSURE,
+    types::RATIO,
     TypeDefinition::real("SidewallStiffness").quantity("StiffnessPerLength").unit("N/m2"),
-    TypeDefinition::real("Stiffness").quantity("TranslationalStiffness").unit("N/m"),
-    TypeDefinition::real("Time").quantity("Time").unit("s"),
+    types::STIFFNESS,
+    types::TIME,
 ];
 
 static UNITS: &[UnitDefinition] = &[
-    UnitDefinition::new("Pa", BaseUnit::ONE.kg(1).m(-1).s(-2)),
-    UnitDefinition::new("N/m2", BaseUnit::ONE.kg(1).m(-1).s(-2)),
-    UnitDefinition::new("kg/m3", BaseUnit::ONE.kg(1).m(-3)),
-    UnitDefinition::new("m", BaseUnit::ONE.m(1)),
-    UnitDefinition::new("1", BaseUnit::ONE),
-    UnitDefinition::new("rad/s", BaseUnit::ONE.rad(1).s(-1)),
-    UnitDefinition::new("N", BaseUnit::ONE.kg(1).m(1).s(-2)),
-    UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2)),
-    UnitDefinition::new("J", BaseUnit::ONE.kg(1).m(2).s(-2)),
-    UnitDefinition::new("s", BaseUnit::ONE.s(1)),
-    UnitDefinition::new("1/s", BaseUnit::ONE.s(-1)),
-    UnitDefinition::new("N.s/m", BaseUnit::ONE.kg(1).s(-1)),
+    unit::PA,
+    unit::N_PER_M2,
+    unit::KG_PER_M3,
+    unit::M,
+    unit::ONE,
+    unit::RAD_PER_S,
+    unit::N,
+    unit::N_PER_M,
+    unit::J,
+    unit::S,
+    unit::PER_S,
+    unit::N_S_PER_M,
 ];
 
 /// Everything the stationary state depends on.
