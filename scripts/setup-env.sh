@@ -1,6 +1,7 @@
 # Sourced by scripts/demo and scripts/test: installs what the build and the tests need.
 #   need_libclang  - libclang-dev (the `fmi` crate's bindgen, tests only), through apt
 #   need_venv      - .venv with the pinned Python packages of tests/python/requirements.txt
+#   need_valgrind  - valgrind and a C compiler (the memory test's driver), through apt
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null 2>&1; then sudo "$@"; else
@@ -16,6 +17,15 @@ need_libclang() {
   if ls /usr/lib/llvm-*/lib/libclang*.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1; then return 0; fi
   echo "== installing libclang-dev (apt)"
   apt_install libclang-dev
+}
+
+need_valgrind() {
+  local missing=()
+  command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
+  command -v cc >/dev/null 2>&1 || missing+=(gcc)
+  if [ ${#missing[@]} -eq 0 ]; then return 0; fi
+  echo "== installing ${missing[*]} (apt)"
+  apt_install "${missing[@]}"
 }
 
 need_venv() {

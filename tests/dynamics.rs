@@ -343,3 +343,33 @@ fn bad_settings_are_errors_not_nan_states() {
     }
     assert!(it.state().u.iter().all(|x| x.is_finite()));
 }
+
+/// A damped vibration decays to exact zeros, never into subnormal numbers (whose arithmetic is
+/// about a hundred times slower): the state is flushed below `FLUSH_BELOW` after each step.
+#[test]
+fn a_decayed_vibration_is_exactly_zero_not_subnormal() {
+    let p = RingParams { nodes: 32, ..unloaded() };
+    // Mass-proportional damping, every mode underdamped (the lowest, 558 rad/s, at a damping
+    // ratio of 0.9): all decay at least as e^(-500 t), below 1e-100 of the start by t = 0.5 s.
+    // Generalised-alpha removes the grid modes, which the trapezoidal rule barely damps.
+    let sys = system(p, Rayleigh { alpha_m: 1000.0, beta_k: 0.0 });
+    let method = Method::GeneralizedAlpha { rho_inf: 0.5 };
+    let mut it = Integrator::new(sys.clone(), method, 1e-4, zero(), 0.0).unwrap();
+    let u0: Vec<f64> = (0..sys.dim()).map(|k| 1e-3 * ((k as f64) * 0.7).sin()).collect();
+    it.set_motion(&u0, &vec![0.0; u0.len()]).unwrap();
+    let mut smallest_kept = f64::INFINITY;
+    for _ in 0..8000 {
+        it.advance(1e-4, &zero()).unwrap();
+        let st = it.state();
+        for x in st.u.iter().chain(&st.v).chain(&st.a) {
+            assert!(!x.is_subnormal(), "a subnormal state value {x:e}");
+            if *x != 0.0 {
+                smallest_kept = smallest_kept.min(x.abs());
+            }
+        }
+    }
+    let st = it.state();
+    let largest = st.u.iter().chain(&st.v).chain(&st.a).fold(0.0f64, |m, x| m.max(x.abs()));
+    assert_eq!(largest, 0.0, "fully decayed to exact zero");
+    assert!(smallest_kept >= ringtire::dynamics::FLUSH_BELOW, "values below the flush level were kept");
+}

@@ -1188,32 +1188,48 @@ impl ModelDescription {
     /// The canonical text the GUID is computed from (floats as their bit patterns, so the text
     /// depends on no formatting routine).
     pub fn canonical_text(&self) -> String {
-        fn s(o: Option<&str>) -> String {
-            match o {
-                Some(t) => format!("{}:{t}", t.len()),
-                None => "-".into(),
+        // Display wrappers rather than helper Strings: one allocation for the whole text.
+        struct S<'a>(Option<&'a str>);
+        impl fmt::Display for S<'_> {
+            fn fmt(&self, w: &mut fmt::Formatter<'_>) -> fmt::Result {
+                match self.0 {
+                    Some(t) => write!(w, "{}:{t}", t.len()),
+                    None => w.write_str("-"),
+                }
             }
         }
-        fn f(o: Option<f64>) -> String {
-            o.map_or("-".into(), |x| format!("{:016x}", x.to_bits()))
+        struct F(Option<f64>);
+        impl fmt::Display for F {
+            fn fmt(&self, w: &mut fmt::Formatter<'_>) -> fmt::Result {
+                match self.0 {
+                    Some(x) => write!(w, "{:016x}", x.to_bits()),
+                    None => w.write_str("-"),
+                }
+            }
         }
-        fn l(o: Option<&[u32]>) -> String {
-            o.map_or("-".into(), |d| format!("{d:?}"))
+        struct L<'a>(Option<&'a [u32]>);
+        impl fmt::Display for L<'_> {
+            fn fmt(&self, w: &mut fmt::Formatter<'_>) -> fmt::Result {
+                match self.0 {
+                    Some(d) => write!(w, "{d:?}"),
+                    None => w.write_str("-"),
+                }
+            }
         }
-        let mut out = String::new();
+        let mut out = String::with_capacity(256 * (self.variables.len() + self.units.len() + self.types.len() + 4));
         let w = &mut out;
         let _ = writeln!(w, "fmi2-cs canonical description v1");
         let _ = writeln!(
             w,
             "model {} {} {} {} {} {} {} {} {}",
-            s(Some(self.model_name)),
-            s(Some(self.model_identifier)),
-            s(self.description),
-            s(self.author),
-            s(self.version),
-            s(self.copyright),
-            s(self.license),
-            s(self.generation_tool),
+            S(Some(self.model_name)),
+            S(Some(self.model_identifier)),
+            S(self.description),
+            S(self.author),
+            S(self.version),
+            S(self.copyright),
+            S(self.license),
+            S(self.generation_tool),
             self.naming_convention.as_str()
         );
         let c = &self.capabilities;
@@ -1233,14 +1249,14 @@ impl ModelDescription {
         );
         let de = &self.default_experiment;
         let _ =
-            writeln!(w, "experiment {} {} {} {}", f(de.start_time), f(de.stop_time), f(de.tolerance), f(de.step_size));
+            writeln!(w, "experiment {} {} {} {}", F(de.start_time), F(de.stop_time), F(de.tolerance), F(de.step_size));
         for u in self.units {
-            let _ = write!(w, "unit {}", s(Some(u.name)));
+            let _ = write!(w, "unit {}", S(Some(u.name)));
             if let Some(b) = u.base {
                 for (n, e) in b.exponents() {
                     let _ = write!(w, " {n}={e}");
                 }
-                let _ = write!(w, " {} {}", f(Some(b.factor)), f(Some(b.offset)));
+                let _ = write!(w, " {} {}", F(Some(b.factor)), F(Some(b.offset)));
             }
             let _ = writeln!(w);
         }
@@ -1248,40 +1264,40 @@ impl ModelDescription {
             let _ = writeln!(
                 w,
                 "type {} {} {} {} {} {} {}",
-                s(Some(t.name)),
-                s(t.description),
-                s(t.quantity),
-                s(t.unit),
-                f(t.min),
-                f(t.max),
-                f(t.nominal)
+                S(Some(t.name)),
+                S(t.description),
+                S(t.quantity),
+                S(t.unit),
+                F(t.min),
+                F(t.max),
+                F(t.nominal)
             );
         }
         for cat in self.log_categories {
-            let _ = writeln!(w, "category {} {}", s(Some(cat.name)), s(cat.description));
+            let _ = writeln!(w, "category {} {}", S(Some(cat.name)), S(cat.description));
         }
         for v in self.variables {
             let _ = write!(
                 w,
                 "var {} {} {} {} {} {} ",
-                s(Some(v.name)),
+                S(Some(v.name)),
                 v.value_reference,
-                s(v.description),
+                S(v.description),
                 v.causality.as_str(),
                 v.variability.as_str(),
                 v.initial.map_or("-", Initial::as_str)
             );
             let _ = match v.kind {
                 VarType::Real { start, unit, declared_type, min, max, nominal } => {
-                    write!(w, "Real {} {} {} {} {} {}", f(start), s(unit), s(declared_type), f(min), f(max), f(nominal))
+                    write!(w, "Real {} {} {} {} {} {}", F(start), S(unit), S(declared_type), F(min), F(max), F(nominal))
                 }
                 VarType::Integer { start, min, max } => {
                     write!(w, "Integer {start:?} {min:?} {max:?}")
                 }
                 VarType::Boolean { start } => write!(w, "Boolean {start:?}"),
-                VarType::String { start } => write!(w, "String {}", s(start)),
+                VarType::String { start } => write!(w, "String {}", S(start)),
             };
-            let _ = writeln!(w, " deps {} init {}", l(v.dependencies), l(v.initial_dependencies));
+            let _ = writeln!(w, " deps {} init {}", L(v.dependencies), L(v.initial_dependencies));
         }
         out
     }

@@ -646,26 +646,36 @@ impl<M: Model> Instance<M> {
             vrs,
             values,
             |desc, var, _, x| {
+                let (lo, hi) = desc.effective_real_bounds(var);
+                let range = || {
+                    format!(
+                        "[min, max] = [{}, {}]",
+                        lo.map_or("-inf".into(), |v| v.to_string()),
+                        hi.map_or("inf".into(), |v| v.to_string())
+                    )
+                };
                 if x.is_nan() {
                     return Err(format!(
-                        "value NaN for variable \"{}\" (vr {}) is not a number",
-                        var.name, var.value_reference
+                        "value NaN for variable \"{}\" (vr {}) is not a number (allowed: finite values in {})",
+                        var.name,
+                        var.value_reference,
+                        range()
                     ));
                 }
                 if x.is_infinite() {
                     return Err(format!(
-                        "value {x} for variable \"{}\" (vr {}) is not finite",
-                        var.name, var.value_reference
-                    ));
-                }
-                let (lo, hi) = desc.effective_real_bounds(var);
-                if lo.is_some_and(|lo| *x < lo) || hi.is_some_and(|hi| *x > hi) {
-                    return Err(format!(
-                        "value {x} for variable \"{}\" (vr {}) is outside its range [min, max] = [{}, {}]",
+                        "value {x} for variable \"{}\" (vr {}) is not finite (allowed: finite values in {})",
                         var.name,
                         var.value_reference,
-                        lo.map_or("-inf".into(), |v| v.to_string()),
-                        hi.map_or("inf".into(), |v| v.to_string())
+                        range()
+                    ));
+                }
+                if lo.is_some_and(|lo| *x < lo) || hi.is_some_and(|hi| *x > hi) {
+                    return Err(format!(
+                        "value {x} for variable \"{}\" (vr {}) is outside its range {}",
+                        var.name,
+                        var.value_reference,
+                        range()
                     ));
                 }
                 Ok(())
@@ -1404,10 +1414,16 @@ mod tests {
     fn set_is_atomic_and_checks_values() {
         let (mut i, log) = ready();
         assert_eq!(i.set_real(Some(&[1, 1]), Some(&[2.0, f64::NAN])), Status::Error);
-        assert_eq!(last(&log), "fmi2SetReal: value NaN for variable \"u\" (vr 1) is not a number");
+        assert_eq!(
+            last(&log),
+            "fmi2SetReal: value NaN for variable \"u\" (vr 1) is not a number (allowed: finite values in [min, max] = [-10, 10])"
+        );
         let (mut i, log) = ready();
         assert_eq!(i.set_real(Some(&[1]), Some(&[f64::NEG_INFINITY])), Status::Error);
-        assert_eq!(last(&log), "fmi2SetReal: value -inf for variable \"u\" (vr 1) is not finite");
+        assert_eq!(
+            last(&log),
+            "fmi2SetReal: value -inf for variable \"u\" (vr 1) is not finite (allowed: finite values in [min, max] = [-10, 10])"
+        );
         let (mut i, log) = ready();
         assert_eq!(i.set_real(Some(&[1, 99]), Some(&[2.0, 1.0])), Status::Error);
         assert_eq!(last(&log), "fmi2SetReal: unknown value reference 99: Lag has no Real variable with it");

@@ -566,7 +566,10 @@ fn step_argument_checks() {
 fn value_checks() {
     let f = running(0.5, 1.0);
     assert_eq!(f.set_real(&[U], &[f64::NAN]), fmi2Error);
-    assert_eq!(f.last(), "fmi2SetReal: value NaN for variable \"u\" (vr 3) is not a number");
+    assert_eq!(
+        f.last(),
+        "fmi2SetReal: value NaN for variable \"u\" (vr 3) is not a number (allowed: finite values in [min, max] = [-100, 100])"
+    );
     let f = running(0.5, 1.0);
     assert_eq!(f.set_real(&[U], &[150.0]), fmi2Error);
     assert_eq!(

@@ -164,6 +164,26 @@ impl IntegratorState {
     }
 }
 
+/// Magnitudes below this (in SI units: m, m/s, m/s^2, rad, N) are set to zero after each step.
+/// A decaying vibration otherwise drifts into subnormal numbers, whose arithmetic is about a
+/// hundred times slower on x86: a tyre left to settle would slow down twentyfold (measured:
+/// 4 µs per step became 80-100 µs after 70 s of decay). 1e-100 m is 65 orders of magnitude
+/// below the Planck length, so nothing physical changes; products of two kept values stay far
+/// above the subnormal range (2.2e-308).
+pub const FLUSH_BELOW: f64 = 1e-100;
+
+fn flush_tiny(x: &mut [f64]) {
+    for v in x {
+        if v.abs() < FLUSH_BELOW {
+            *v = 0.0;
+        }
+    }
+}
+
+/// The most sub-steps one [`Integrator::advance`] call may take (about 4 s of computing at 128
+/// nodes, 40 s at 1024): a longer request is refused rather than left to run for hours.
+pub const MAX_SUBSTEPS: f64 = 1e6;
+
 /// Advances a [`LinearSystem`] in time.
 ///
 /// Cloning is cheap: the state vectors are copied, the system and the cached factorisations are
@@ -326,8 +346,12 @@ impl<S: LinearSystem> Integrator<S> {
         }
         inputs.validate()?;
         let steps = ((h / self.max_step) * (1.0 - 1e-12)).ceil().max(1.0);
-        if steps > 1e9 {
-            return Err(Error::Invalid(format!("step h = {h} s needs {steps:e} sub-steps of maxStep")));
+        if steps > MAX_SUBSTEPS {
+            return Err(Error::Invalid(format!(
+                "step h = {h} s needs {steps:e} sub-steps of maxStep = {} s, more than the {MAX_SUBSTEPS:e} allowed in \
+                 one call (it would run for minutes): shorten the step or raise maxStep",
+                self.max_step
+            )));
         }
         let steps = steps as usize;
         let dt = h / steps as f64;
@@ -377,6 +401,9 @@ impl<S: LinearSystem> Integrator<S> {
         s.u.copy_from_slice(&self.rhs);
         std::mem::swap(&mut s.v, &mut self.v_new);
         std::mem::swap(&mut s.a, &mut self.a_new);
+        flush_tiny(&mut s.u);
+        flush_tiny(&mut s.v);
+        flush_tiny(&mut s.a);
         s.inputs = *next;
         s.mode = mode;
         s.time += dt;

@@ -23,7 +23,7 @@ use std::sync::Arc;
 
 pub use coupled::{CoupledOutputs, RingQuarterCar};
 // (`LinearSystem` and `Solve` are defined below.)
-pub use integrator::{Integrator, IntegratorState, Method};
+pub use integrator::{FLUSH_BELOW, Integrator, IntegratorState, MAX_SUBSTEPS, Method};
 pub use quarter_car::{QuarterCar, QuarterCarOutputs, QuarterCarParams};
 pub use ring::{Contact, LinearRing, Outputs, Rayleigh};
 

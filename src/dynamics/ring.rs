@@ -324,7 +324,7 @@ impl LinearSystem for LinearRing {
         } else {
             Err(Error::Invalid(format!(
                 "displacement {deformation:.4} m at node {node} exceeds R/2 = {limit:.4} m: outside the model's range \
-                 (the input is too large for the linearised ring)"
+                 (the inputs, or a growing vibration, are too large for the linearised ring)"
             )))
         }
     }

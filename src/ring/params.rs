@@ -97,6 +97,16 @@ impl RingParams {
         check("thickness", self.e, Range::left_open(0.0, 0.5 * self.R), "m (0 < e <= R/2)")?;
         check("width", self.b, Range::left_open(0.0, 10.0), "m")?;
         check("nu", self.nu, Range::closed(-0.99, 0.5), "")?;
+        if self.kR == 0.0 && self.ktheta == 0.0 {
+            // Say why rather than only that kR is out of range: nothing would hold the ring.
+            return Err(ParamError {
+                name: "kR",
+                value: 0.0,
+                allowed: "(0, 1e12] N/m2: with kR = kTheta = 0 no sidewall spring holds the ring, a free-floating \
+                          ring whose stiffness matrix is singular (rigid-body motion)"
+                    .into(),
+            });
+        }
         check("kR", self.kR, Range::left_open(0.0, 1e12), "N/m2")?;
         check("kTheta", self.ktheta, Range::left_open(0.0, 1e12), "N/m2")?;
         check("pressure", self.p, Range::closed(0.0, 1e7), "Pa")?;

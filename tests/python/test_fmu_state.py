@@ -171,3 +171,35 @@ def test_serialized_state_bit_for_bit_with_round_off_step_jitter(mid_run):
     inst.slave.setFMUstate(inst.slave.deSerializeFMUstate(blob))
     second = advance_like_simulate_fmu(inst, t0, 10)
     assert np.array_equal(first, second), f"max difference {np.max(np.abs(first - second))}"
+
+
+def test_a_state_of_another_model_is_refused_by_name(mid_run, tmp_path):
+    """A real serialized state of QuarterCar.fmu (same layer, same format) fed to RingTire."""
+    from pathlib import Path
+
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    qc = Path(__file__).resolve().parents[2] / "target" / "fmu" / "QuarterCar.fmu"
+    assert qc.is_file(), f"{qc} not found: run `cargo run -p fmu-build --release`"
+    md = read_model_description(str(qc))
+    other = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(qc), unzipdir=str(tmp_path / "qc")),
+                      modelIdentifier="QuarterCar", instanceName="qc")
+    other.instantiate()
+    other.setupExperiment(startTime=0.0)
+    other.enterInitializationMode()
+    other.exitInitializationMode()
+    other.doStep(0.0, 1e-4)
+    blob = other.serializeFMUstate(other.getFMUstate())
+    other.terminate()
+    other.freeInstance()
+
+    inst, state = mid_run
+    inst.log.clear()
+    expect_fmi_error(lambda: inst.slave.deSerializeFMUstate(blob))
+    errors = inst.log.error_text()
+    assert "wrong model" in errors and "QuarterCar" in errors, errors
+    # The instance's own state still restores.
+    inst.slave.setFMUstate(state)
+    y = advance(inst, 20 * H, 5)
+    assert np.all(np.isfinite(y))

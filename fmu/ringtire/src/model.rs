@@ -108,9 +108,22 @@ fn error(e: ringtire::Error) -> ModelError {
 impl Prepared {
     fn new(v: &Store, ctx: &mut Context<'_>) -> Result<Self, ModelError> {
         let s = settings(v)?;
-        s.method.validate().map_err(error)?;
+        s.method.validate().map_err(|_| {
+            ModelError::error(match s.method {
+                Method::Newmark { beta, gamma } => format!(
+                    "parameters `newmarkBeta` = {beta} and `newmarkGamma` = {gamma} are outside the allowed range \
+                     2 newmarkBeta >= newmarkGamma >= 0.5, newmarkBeta <= 1 (unconditionally stable Newmark)"
+                ),
+                Method::GeneralizedAlpha { rho_inf } => {
+                    format!("parameter `rhoInf` = {rho_inf} is outside the allowed range [0, 1]")
+                }
+            })
+        })?;
         if !(s.max_step.is_finite() && s.max_step > 0.0) {
-            return Err(ModelError::error(format!("parameter `maxStep` = {} s must be > 0", s.max_step)));
+            return Err(ModelError::error(format!(
+                "parameter `maxStep` = {} s is outside the allowed range (0, 1] s",
+                s.max_step
+            )));
         }
         let ring = Ring::new(s.params, s.scheme).map_err(error)?;
         let state = ring.stationary(&NewtonOptions { linear: !s.nonlinear, ..Default::default() }).map_err(error)?;
@@ -231,6 +244,19 @@ impl Model for RingTire {
         self.integrator = Some(it);
         p.publish_calculated(v);
         self.publish_outputs(v);
+        let [kx, kz] = p.contact_stiffness;
+        if !(kx > 0.0 && kz > 0.0) {
+            ctx.log(
+                "logStatusWarning",
+                Status::Warning,
+                &format!(
+                    "the stationary state is statically unstable: contact-point stiffness {kz:.4e} N/m vertical, \
+                     {kx:.4e} N/m longitudinal (not both > 0) at Omega = {} rad/s; a vibration about it grows \
+                     until the FMU refuses the step",
+                    v.real(r::OMEGA)
+                ),
+            );
+        }
         Ok(())
     }
 

@@ -1,0 +1,7 @@
+//! Compiles the printf-style FMI logger (`c/logger.c`): a variadic C function, which stable
+//! Rust cannot define.
+
+fn main() {
+    println!("cargo:rerun-if-changed=c/logger.c");
+    cc::Build::new().file("c/logger.c").warnings(true).extra_warnings(true).compile("ringtire_robustness_logger");
+}
