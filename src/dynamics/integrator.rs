@@ -166,8 +166,9 @@ impl IntegratorState {
 
 /// Magnitudes below this (in SI units: m, m/s, m/s^2, rad, N) are set to zero after each step.
 /// A decaying vibration otherwise drifts into subnormal numbers, whose arithmetic is about a
-/// hundred times slower on x86: a tyre left to settle would slow down twentyfold (measured:
-/// 4 µs per step became 80-100 µs after 70 s of decay). 1e-100 m is 65 orders of magnitude
+/// hundred times slower on x86: a tyre left to settle slows down by an order of magnitude
+/// (measured on the 10^6-step long run of `ringtire-robustness`: 70 µs per step on average
+/// without this flush, 6.7 µs with it). 1e-100 m is 65 orders of magnitude
 /// below the Planck length, so nothing physical changes; products of two kept values stay far
 /// above the subnormal range (2.2e-308).
 pub const FLUSH_BELOW: f64 = 1e-100;
