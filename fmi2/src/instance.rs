@@ -654,17 +654,10 @@ impl<M: Model> Instance<M> {
                         hi.map_or("inf".into(), |v| v.to_string())
                     )
                 };
-                if x.is_nan() {
+                if !x.is_finite() {
+                    let what = if x.is_nan() { "is not a number" } else { "is not finite" };
                     return Err(format!(
-                        "value NaN for variable \"{}\" (vr {}) is not a number (allowed: finite values in {})",
-                        var.name,
-                        var.value_reference,
-                        range()
-                    ));
-                }
-                if x.is_infinite() {
-                    return Err(format!(
-                        "value {x} for variable \"{}\" (vr {}) is not finite (allowed: finite values in {})",
+                        "value {x} for variable \"{}\" (vr {}) {what} (allowed: finite values in {})",
                         var.name,
                         var.value_reference,
                         range()

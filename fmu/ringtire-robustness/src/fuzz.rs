@@ -31,7 +31,7 @@ use ringtire_fmu::DESCRIPTION;
 use ringtire_fmu::variables::{integer as vi, real as vr};
 
 use crate::importer::{InstantiateArgs, Message};
-use crate::{DEFAULT_LOAD, Instance, Status};
+use crate::{Instance, Status};
 
 /// Hostile and typical Real values.
 const REALS: [f64; 32] = [
@@ -461,25 +461,9 @@ impl Harness<'_> {
         self.slots[k] = Some(slot);
     }
 
-    /// After fmi2Reset: a normal initialisation works and balances the load exactly.
+    /// After fmi2Reset: a normal initialisation works and balances the load.
     fn recover(&mut self, slot: &mut Slot) {
-        let inst = &mut slot.inst;
-        let steps: [(&str, Status); 3] = [
-            ("fmi2SetupExperiment", inst.setup_experiment(None, 0.0, None)),
-            ("fmi2EnterInitializationMode", inst.enter_initialization_mode()),
-            ("fmi2SetInteger(nodes = 16)", inst.set_integer(&[vi::NODES], &[16])),
-        ];
-        for (what, s) in steps {
-            assert_eq!(s, Status::Ok, "after fmi2Reset, {what} failed: {:#?}", inst.take_messages());
-        }
-        let s = inst.exit_initialization_mode();
-        assert_eq!(s, Status::Ok, "after fmi2Reset, initialisation failed: {:#?}", inst.take_messages());
-        let (s, y) = inst.get_real(&[vr::HUB_FZ]);
-        assert_eq!(s, Status::Ok);
-        // The staggered scheme balances the load exactly up to round-off (1e-10 relative, as
-        // in the ring-core tests).
-        let err = (y[0] - DEFAULT_LOAD).abs() / DEFAULT_LOAD;
-        assert!(err <= 1e-10, "after fmi2Reset the hub force is {} for a load of {DEFAULT_LOAD}", y[0]);
+        crate::assert_initialises(&mut slot.inst, 16, "Recover");
     }
 
     /// A state handle: own (live or freed), another instance's, NULL, or any integer.

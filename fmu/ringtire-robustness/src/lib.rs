@@ -54,23 +54,28 @@ pub fn initialised(name: &str, reals: &[(u32, f64)], integers: &[(u32, i32)]) ->
     Ok(inst)
 }
 
-/// fmi2Reset, then a normal initialisation with `nodes` nodes: it must succeed, balance the load
-/// (to 1e-10 relative, as the ring-core tests) and take a step. Panics naming `case` otherwise.
-pub fn assert_recovers(inst: &mut Instance, nodes: i32, case: &str) {
+/// A normal initialisation with `nodes` nodes from Instantiated (after fmi2Instantiate or
+/// fmi2Reset): it must succeed and balance the load (to 1e-10 relative, as the ring-core
+/// tests). Panics naming `case` otherwise.
+pub fn assert_initialises(inst: &mut Instance, nodes: i32, case: &str) {
     let steps = [
-        ("fmi2Reset", inst.reset()),
         ("fmi2SetupExperiment", inst.setup_experiment(None, 0.0, None)),
         ("fmi2EnterInitializationMode", inst.enter_initialization_mode()),
         ("fmi2SetInteger(nodes)", inst.set_integer(&[i::NODES], &[nodes])),
+        ("fmi2ExitInitializationMode", inst.exit_initialization_mode()),
     ];
     for (what, s) in steps {
         assert_eq!(s, Status::Ok, "{case}: after the failure, {what}: {}", inst.take_log());
     }
-    let s = inst.exit_initialization_mode();
-    assert_eq!(s, Status::Ok, "{case}: initialisation after fmi2Reset: {}", inst.take_log());
     let (s, y) = inst.get_real(&[r::HUB_FZ]);
     assert_eq!(s, Status::Ok);
     assert!((y[0] - DEFAULT_LOAD).abs() <= 1e-10 * DEFAULT_LOAD, "{case}: hub force {} after fmi2Reset", y[0]);
+}
+
+/// fmi2Reset, then [`assert_initialises`] and a step.
+pub fn assert_recovers(inst: &mut Instance, nodes: i32, case: &str) {
+    assert_eq!(inst.reset(), Status::Ok, "{case}: fmi2Reset after the failure: {}", inst.take_log());
+    assert_initialises(inst, nodes, case);
     assert_eq!(inst.do_step(0.0, 1e-4), Status::Ok, "{case}: a step after fmi2Reset: {}", inst.take_log());
 }
 
