@@ -1,7 +1,12 @@
-# Sourced by scripts/demo and scripts/test: installs what the build and the tests need.
-#   need_libclang  - libclang-dev (the `fmi` crate's bindgen, tests only), through apt
-#   need_venv      - .venv with the pinned Python packages of tests/python/requirements.txt
-#   need_valgrind  - valgrind and a C compiler (the memory test's driver), through apt
+# Sourced by scripts/demo, scripts/test and scripts/cosim: installs what the build and the tests
+# need. Each check tests the very thing that is used later, never a look-alike:
+#   need_libclang  - the libclang that bindgen (the `fmi` crate's fmi-sys, tests only) loads:
+#                    scripts/libclang.py repeats clang-sys's search, loads the file it picks and
+#                    parses a C file with it; if that fails, libclang-dev through apt
+#   need_valgrind  - `valgrind` (memcheck) runs a program, and the C compiler the memory test
+#                    uses ($CC or cc) compiles that test's driver with its flags; else apt
+#   need_venv      - .venv whose python imports every package of tests/python/requirements.txt
+#                    at the pinned version (python3-venv through apt if venv creation fails)
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null 2>&1; then sudo "$@"; else
@@ -9,39 +14,76 @@ as_root() {
 }
 
 apt_install() {
-  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq
-  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@"
+  echo "== apt-get install $*"
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y "$@"
 }
 
 need_libclang() {
-  if ls /usr/lib/llvm-*/lib/libclang*.so* /usr/lib/x86_64-linux-gnu/libclang*.so* >/dev/null 2>&1; then return 0; fi
-  echo "== installing libclang-dev (apt)"
+  local found
+  if found=$(python3 scripts/libclang.py); then
+    echo "== libclang: $found"
+    return 0
+  fi
   apt_install libclang-dev
+  found=$(python3 scripts/libclang.py) || { echo "libclang still unusable after installing libclang-dev" >&2; return 1; }
+  echo "== libclang: $found"
+}
+
+# Compiles fmu/ringtire-robustness/c/driver.c as tests/memory.rs does (same compiler and flags).
+driver_compiles() {
+  local out
+  out=$(mktemp) || return 1
+  "${CC:-cc}" -std=c11 -O1 -g -Wall -Wextra -Werror -o "$out" fmu/ringtire-robustness/c/driver.c -ldl -lm \
+    >/dev/null 2>&1
+  local rc=$?
+  rm -f "$out"
+  return $rc
+}
+
+valgrind_runs() {
+  valgrind --tool=memcheck --error-exitcode=99 -q true >/dev/null 2>&1
 }
 
 need_valgrind() {
   local missing=()
-  command -v valgrind >/dev/null 2>&1 || missing+=(valgrind)
-  command -v cc >/dev/null 2>&1 || missing+=(gcc)
+  valgrind_runs || missing+=(valgrind)
+  driver_compiles || missing+=(gcc libc6-dev)
   if [ ${#missing[@]} -eq 0 ]; then return 0; fi
-  echo "== installing ${missing[*]} (apt)"
   apt_install "${missing[@]}"
+  valgrind_runs || { echo "valgrind does not run after installing it" >&2; return 1; }
+  driver_compiles || { echo "${CC:-cc} cannot compile the memory test's driver (c/driver.c)" >&2; return 1; }
+}
+
+# True when .venv's python imports each pinned package at its pinned version.
+venv_complete() {
+  [ -x .venv/bin/python ] && .venv/bin/python - "$1" <<'EOF' >/dev/null 2>&1
+import sys
+from importlib.metadata import version
+for line in open(sys.argv[1]):
+    line = line.split("#")[0].strip()
+    if line:
+        name, pinned = line.split("==")
+        if version(name) != pinned:
+            sys.exit(1)
+import fmpy, numpy, pytest, libcosimpy  # noqa: E401,F401  the modules the tests import
+EOF
 }
 
 need_venv() {
   local req=tests/python/requirements.txt
-  if [ ! -x .venv/bin/python ]; then
+  if venv_complete "$req"; then return 0; fi
+  if [ ! -x .venv/bin/python ] || ! .venv/bin/python -m pip --version >/dev/null 2>&1; then
     echo "== creating .venv"
-    if ! python3 -m venv .venv 2>/dev/null; then
+    rm -rf .venv
+    if ! python3 -m venv .venv; then
       rm -rf .venv
-      echo "== python3 -m venv failed; installing python3-venv (apt)"
+      echo "== python3 -m venv failed; installing python3-venv"
       apt_install python3-venv
       python3 -m venv .venv
     fi
   fi
-  if ! cmp -s "$req" .venv/.requirements.installed 2>/dev/null; then
-    echo "== installing pinned Python packages ($req)"
-    .venv/bin/python -m pip install -q --disable-pip-version-check -r "$req"
-    cp "$req" .venv/.requirements.installed
-  fi
+  echo "== installing the pinned Python packages of $req into .venv"
+  .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off -r "$req"
+  venv_complete "$req" || { echo ".venv still lacks a package of $req" >&2; return 1; }
 }
