@@ -20,15 +20,17 @@ fn system(nodes: usize) -> Arc<LinearRing> {
 }
 
 /// A reference Newmark (beta = 1/4, gamma = 1/2) step with a pluggable solver, same arithmetic
-/// as the integrator's right-hand side: M (c0 u + c2 v + c3 a) + Cd (c1 u + c4 v + c5 a) + f.
+/// as the integrator (acceleration form): (M + dt/2 Cd + dt^2/4 K) a_new = f - Cd v~ - K u~ with
+/// u~ = u + dt v + dt^2/4 a, v~ = v + dt/2 a.
 struct Reference {
-    m: Vec<f64>,
     cd: CscMat<f64>,
+    k: CscMat<f64>,
     u: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
+    u_p: Vec<f64>,
+    v_p: Vec<f64>,
     rhs: Vec<f64>,
-    tmp: Vec<f64>,
 }
 
 impl Reference {
@@ -36,25 +38,25 @@ impl Reference {
         let n = sys.dim();
         let mt = &sys.matrices;
         let cd = CscMat::linear_combination(&[(1.0, &mt.C), (10.0, &mt.M), (2e-5, &mt.K)]);
-        let m = (0..n).map(|i| mt.M.get(i, i)).collect();
         let u = (0..n).map(|i| 1e-6 * (i as f64).sin()).collect();
-        Self { m, cd, u, v: vec![0.0; n], a: vec![0.0; n], rhs: vec![0.0; n], tmp: vec![0.0; n] }
+        let z = vec![0.0; n];
+        Self { cd, k: mt.K.clone(), u, v: z.clone(), a: z.clone(), u_p: z.clone(), v_p: z.clone(), rhs: z }
     }
     fn step(&mut self, solve: &mut dyn FnMut(&mut [f64])) {
-        let (c0, c1, c2, c3) = (4.0 / (DT * DT), 2.0 / DT, 4.0 / DT, 1.0);
         for i in 0..self.u.len() {
-            self.rhs[i] = self.m[i] * (c0 * self.u[i] + c2 * self.v[i] + c3 * self.a[i]);
-            self.tmp[i] = c1 * self.u[i] + self.v[i];
+            self.u_p[i] = self.u[i] + DT * self.v[i] + 0.25 * DT * DT * self.a[i];
+            self.v_p[i] = self.v[i] + 0.5 * DT * self.a[i];
+            self.rhs[i] = 0.0;
         }
-        self.cd.mul_add_vec(1.0, &self.tmp, &mut self.rhs);
         // A constant base force keeps the state away from denormal numbers.
-        self.rhs[0] += 1e4;
+        self.rhs[0] = 1e4;
+        self.cd.mul_add_vec(-1.0, &self.v_p, &mut self.rhs);
+        self.k.mul_add_vec(-1.0, &self.u_p, &mut self.rhs);
         solve(&mut self.rhs);
         for i in 0..self.u.len() {
-            let a_new = c0 * (self.rhs[i] - self.u[i]) - c2 * self.v[i] - c3 * self.a[i];
-            self.v[i] += 0.5 * DT * (self.a[i] + a_new);
-            self.a[i] = a_new;
-            self.u[i] = self.rhs[i];
+            self.a[i] = self.rhs[i];
+            self.u[i] = self.u_p[i] + 0.25 * DT * DT * self.a[i];
+            self.v[i] = self.v_p[i] + 0.5 * DT * self.a[i];
         }
     }
 }

@@ -4,7 +4,10 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use faer::c64;
-use ringtire::dynamics::{Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{
+    Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams, Rayleigh,
+};
+use ringtire::ring::frame;
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
 
 fn system(params: RingParams, rayleigh: Rayleigh) -> Arc<LinearRing> {
@@ -372,4 +375,181 @@ fn a_decayed_vibration_is_exactly_zero_not_subnormal() {
     let largest = st.u.iter().chain(&st.v).chain(&st.a).fold(0.0f64, |m, x| m.max(x.abs()));
     assert_eq!(largest, 0.0, "fully decayed to exact zero");
     assert!(smallest_kept >= ringtire::dynamics::FLUSH_BELOW, "values below the flush level were kept");
+}
+
+/// The issue-11 scenario at the integrator: 400 steps of 1e-4 s (a base force of 100 N from step
+/// 100), optionally a change of the inputs, one step of `tiny` s (none if `tiny` is None), then
+/// 200 steps of 1e-4 s with the inputs held. Returns the outputs of the 200 steps.
+fn tiny_step_run<S: LinearSystem>(
+    sys: &Arc<S>,
+    method: Method,
+    before: Inputs,
+    change: Inputs,
+    tiny: Option<f64>,
+    out: impl Fn(&Integrator<S>) -> f64,
+) -> Vec<f64> {
+    let mut it = Integrator::new(sys.clone(), method, 1e-4, zero(), 0.0).unwrap();
+    for k in 0..400 {
+        it.advance(1e-4, &if k >= 100 { before } else { zero() }).unwrap();
+    }
+    if let Some(h) = tiny {
+        it.advance(h, &change).unwrap();
+        assert!(out(&it).is_finite());
+    }
+    (0..200)
+        .map(|_| {
+            it.advance(1e-4, &change).unwrap();
+            out(&it)
+        })
+        .collect()
+}
+
+fn max_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+}
+
+const TINY_STEPS: [f64; 4] = [1e-12, 5.7e-15, 1e-16, 5e-324];
+
+/// A step far below maxStep, down to the smallest positive double, changes nothing it should
+/// not: the acceleration form loses no digit as dt -> 0 (the displacement form divided the
+/// round-off of u by beta dt^2 = 1e-29 s^2 at 5.7e-15 s). A 1 um wheel-centre jump within the
+/// tiny step acts as the impulse of the sidewall dampers, as it does when it is spread over a
+/// regular step.
+#[test]
+fn tiny_steps_leave_the_ring_as_it_was() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let load = sys.matrices.ring.params().F;
+    let base = Inputs { base_fz: 100.0, ..zero() };
+    let jump = Inputs { hub_z: 1e-6, ..base };
+    let hub_fz = |it: &Integrator<LinearRing>| it.outputs().hub_fz;
+    let plain = tiny_step_run(&sys, Method::default(), base, base, None, hub_fz);
+    let jumped = tiny_step_run(&sys, Method::default(), base, jump, None, hub_fz);
+    let half_step = half_step_of_the_response(&jumped, &plain);
+    for h in TINY_STEPS {
+        let d0 = max_difference(&tiny_step_run(&sys, Method::default(), base, base, Some(h), hub_fz), &plain);
+        let d1 = max_difference(&tiny_step_run(&sys, Method::default(), base, jump, Some(h), hub_fz), &jumped);
+        println!(
+            "tiny step {h:e} s: hubFz changed by {:.2e} of the load, with a 1 um hubZ jump {:.2e}",
+            d0 / load,
+            d1 / load
+        );
+        // A time shift of h on a response of at most a few hundred N below 400 Hz is below
+        // 1e-12 of the load; 1e-9 leaves room for round-off.
+        assert!(d0 < 1e-9 * load, "tiny step {h:e}: {d0:e} N");
+        // The jump lands half a step earlier than when ramped over the next step: within twice
+        // that half step of the response to it (0.52 N), and 1e-3 of the load.
+        assert!(d1 < 2.0 * half_step && d1 < 1e-3 * load, "tiny step {h:e} with a hub jump: {d1:e} N");
+        // As h -> 0 the jumped runs converge: they differ from the 5e-324 s one by O(h).
+        let limit = tiny_step_run(&sys, Method::default(), base, jump, Some(5e-324), hub_fz);
+        let d2 = max_difference(&tiny_step_run(&sys, Method::default(), base, jump, Some(h), hub_fz), &limit);
+        assert!(d2 < 1e-9 * load, "tiny step {h:e} with a hub jump vs the 5e-324 s step: {d2:e} N");
+    }
+}
+
+/// Vertical momentum of the ring, N s: sum over the nodes of m (v_u e_r + v_w e_theta) . e_z R dtheta.
+fn vertical_momentum(sys: &LinearRing, v: &[f64]) -> f64 {
+    let ring = &sys.matrices.ring;
+    let r_dtheta = ring.params().R * ring.params().dtheta();
+    let m = sys.mass();
+    (0..ring.nodes())
+        .map(|i| {
+            let (er, et) = (frame::e_r(ring.theta(i)), frame::e_theta(ring.theta(i)));
+            (m[3 * i] * v[3 * i] * er[1] + m[3 * i + 1] * v[3 * i + 1] * et[1]) * r_dtheta
+        })
+        .sum()
+}
+
+/// A wheel-centre jump in a vanishing step is the impulse of the sidewall dampers (betaK times
+/// the springs): the ring's vertical momentum grows by betaK s_zz dz (s_zz = pi R (kR + ktheta)
+/// the hub force per metre with the ring held), whatever the step; the springs' own force acts
+/// over a vanishing time and adds nothing.
+#[test]
+fn a_hub_jump_in_a_vanishing_step_is_the_damper_impulse() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let dz = 1e-6;
+    let expected = LIGHT.beta_k * sys.s_hub_zz() * dz;
+    for h in TINY_STEPS {
+        let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+        for _ in 0..50 {
+            it.advance(1e-4, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+        }
+        let p0 = vertical_momentum(&sys, &it.state().v);
+        it.advance(h, &Inputs { base_fz: 100.0, hub_z: dz, ..zero() }).unwrap();
+        let dp = vertical_momentum(&sys, &it.state().v) - p0;
+        println!("hub jump of 1 um in {h:e} s: momentum change {dp:.6e} N s, betaK s_zz dz = {expected:.6e} N s");
+        // The other forces on the ring (the 100 N base force and the spring and damper forces of
+        // its vibration, below 1 kN in all) act for h: their impulse is below h * 1 kN.
+        assert!((dp - expected).abs() < 1e-10 * expected + h * 1e3, "{h:e} s: {dp:e} vs {expected:e}");
+    }
+}
+
+/// Generalised-alpha: a vanishing step leaves (u, v) unchanged and re-balances the algorithmic
+/// acceleration, (1 - alpha_m) a_{n+1} + alpha_m a_n = M^-1 (f - C v - K u); the change is
+/// bounded as h -> 0 (no 1/h anywhere) and far below the method's own departure from the
+/// trapezoidal rule on the same run.
+#[test]
+fn tiny_steps_with_generalised_alpha_stay_bounded() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let load = sys.matrices.ring.params().F;
+    let base = Inputs { base_fz: 100.0, ..zero() };
+    let hub_fz = |it: &Integrator<LinearRing>| it.outputs().hub_fz;
+    let alpha = Method::GeneralizedAlpha { rho_inf: 0.8 };
+    let plain = tiny_step_run(&sys, alpha, base, base, None, hub_fz);
+    let own = max_difference(&plain, &tiny_step_run(&sys, Method::default(), base, base, None, hub_fz));
+    let limit = tiny_step_run(&sys, alpha, base, base, Some(5e-324), hub_fz);
+    for h in TINY_STEPS {
+        let run = tiny_step_run(&sys, alpha, base, base, Some(h), hub_fz);
+        let (d, to_limit) = (max_difference(&run, &plain), max_difference(&run, &limit));
+        println!(
+            "generalised-alpha, tiny step {h:e} s: hubFz changed by {:.2e} of the load ({:.2e} of its difference \
+             from Newmark, {own:.3} N); {to_limit:.1e} N from the 5e-324 s run",
+            d / load,
+            d / own
+        );
+        assert!(d < 0.1 * own, "{h:e}: {d:e} N vs {own:e} N");
+        assert!(to_limit < 1e-9 * load, "{h:e}: {to_limit:e} N from the limit");
+    }
+}
+
+/// The quarter car through the same scenario (its input is the tyre's force on the wheel
+/// centre): a tiny step changes none of its outputs beyond round-off, and a 10 N change of
+/// the input within it (a force, not a motion: no impulse) moves the outputs by what its
+/// earlier arrival explains (measured: 1.00 times the half-step estimate).
+#[test]
+fn tiny_steps_leave_the_quarter_car_as_it_was() {
+    let qc = Arc::new(QuarterCar::new(QuarterCarParams::default()).unwrap());
+    let fz = qc.params.static_hub_force();
+    let base = Inputs { hub_force_z: fz + 100.0, ..zero() };
+    let change = Inputs { hub_force_z: fz + 110.0, ..zero() };
+    type Output = fn(&Integrator<QuarterCar>) -> f64;
+    let outputs: [(&str, Output); 3] = [
+        ("hubZ", |it| it.outputs().hub_z),
+        ("bodyZ", |it| it.outputs().body_z),
+        ("bodyAcc", |it| it.outputs().body_acc),
+    ];
+    for (name, out) in outputs {
+        let plain = tiny_step_run(&qc, Method::default(), base, base, None, out);
+        let changed = tiny_step_run(&qc, Method::default(), base, change, None, out);
+        let peak = plain.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for h in TINY_STEPS {
+            let d0 = max_difference(&tiny_step_run(&qc, Method::default(), base, base, Some(h), out), &plain);
+            let d1 = max_difference(&tiny_step_run(&qc, Method::default(), base, change, Some(h), out), &changed);
+            println!(
+                "quarter car {name}, tiny step {h:e} s: changed by {:.2e} of its peak, with the input change {:.2e}",
+                d0 / peak,
+                d1 / peak
+            );
+            assert!(d0 < 1e-9 * peak, "{name}, {h:e}: {d0:e}");
+            assert!(d1 < 2.0 * half_step_of_the_response(&changed, &plain), "{name}, {h:e} with the change: {d1:e}");
+            assert!(d1 < 1e-3 * peak, "{name}, {h:e} with the input change: {d1:e}");
+        }
+    }
+}
+
+/// Half a step of the response to a change: max over k of |r_{k+1} - r_k| / 2 with r the
+/// difference of the runs with and without the change. A change that lands within a vanishing
+/// step instead of being ramped over the next step arrives on average half a step earlier.
+fn half_step_of_the_response(changed: &[f64], plain: &[f64]) -> f64 {
+    let r: Vec<f64> = changed.iter().zip(plain).map(|(a, b)| a - b).collect();
+    r.windows(2).fold(0.0f64, |m, w| m.max(0.5 * (w[1] - w[0]).abs()))
 }

@@ -120,21 +120,81 @@ impl BlockCyclicMat {
 
     /// y += s A x.
     pub fn mul_add_vec(&self, s: f64, x: &[f64], y: &mut [f64]) {
-        let n = self.rows.len();
         let (xs, _) = x.as_chunks::<DOF>();
+        self.mul_add_with(s, |j| xs[j], y);
+    }
+
+    /// y += s A (x + t v), without forming x + t v.
+    pub fn mul_add_vec_sum(&self, s: f64, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
+        let (xs, _) = x.as_chunks::<DOF>();
+        let (vs, _) = v.as_chunks::<DOF>();
+        assert_eq!(vs.len(), self.rows.len(), "vector length must be 3 N");
+        self.mul_add_with(s, |j| std::array::from_fn(|k| xs[j][k] + t * vs[j][k]), y);
+    }
+
+    /// y += s A x with node j's part of x given by `x(j)` (called once per node).
+    #[inline]
+    fn mul_add_with(&self, s: f64, x: impl Fn(usize) -> [f64; DOF], y: &mut [f64]) {
+        let n = self.rows.len();
         let (ys, _) = y.as_chunks_mut::<DOF>();
-        assert!(xs.len() == n && ys.len() == n, "vector length must be 3 N");
-        let row_product = |row: &[Block; 3], xm: &[f64; DOF], x0: &[f64; DOF], xp: &[f64; DOF], yi: &mut [f64; DOF]| {
-            let (a, b, c) = (mul_vec(&row[0], xm), mul_vec(&row[1], x0), mul_vec(&row[2], xp));
+        assert!(ys.len() == n && n >= 2, "vector length must be 3 N");
+        let first = x(0);
+        let (mut prev, mut cur) = (x(n - 1), first);
+        for (i, (row, yi)) in self.rows.iter().zip(ys.iter_mut()).enumerate() {
+            let next = if i + 1 < n { x(i + 1) } else { first };
+            let (a, b, c) = (mul_vec(&row[0], &prev), mul_vec(&row[1], &cur), mul_vec(&row[2], &next));
             for k in 0..DOF {
                 yi[k] += s * (a[k] + b[k] + c[k]);
             }
-        };
-        row_product(&self.rows[0], &xs[n - 1], &xs[0], &xs[1], &mut ys[0]);
-        for i in 1..n - 1 {
-            row_product(&self.rows[i], &xs[i - 1], &xs[i], &xs[i + 1], &mut ys[i]);
+            (prev, cur) = (cur, next);
         }
-        row_product(&self.rows[n - 1], &xs[n - 2], &xs[n - 1], &xs[0], &mut ys[n - 1]);
+    }
+}
+
+/// The in-plane part of a block (radial and tangential rows and columns) and its rotation entry.
+type Planar = ([[f64; 2]; 2], f64);
+
+/// A block-cyclic-tridiagonal matrix whose blocks couple the in-plane unknowns (u, w) only with
+/// each other and the rotation alpha only with itself: the structure of the gyroscopic matrix
+/// (75)-(76). Five of each block's nine entries, so its product costs about half a dense one.
+#[derive(Clone, Debug)]
+pub struct PlanarBlockCyclicMat {
+    rows: Vec<[Planar; 3]>,
+}
+
+impl PlanarBlockCyclicMat {
+    /// The matrix `a`, or `None` if one of its blocks couples in-plane and rotation unknowns.
+    pub fn from_blocks(a: &BlockCyclicMat) -> Option<Self> {
+        let planar = |b: &Block| -> Option<Planar> {
+            (b[0][2] == 0.0 && b[1][2] == 0.0 && b[2][0] == 0.0 && b[2][1] == 0.0)
+                .then_some(([[b[0][0], b[0][1]], [b[1][0], b[1][1]]], b[2][2]))
+        };
+        let rows = a
+            .rows
+            .iter()
+            .map(|r| Some([planar(&r[0])?, planar(&r[1])?, planar(&r[2])?]))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Self { rows })
+    }
+
+    /// y += s A x.
+    pub fn mul_add_vec(&self, s: f64, x: &[f64], y: &mut [f64]) {
+        let n = self.rows.len();
+        let (xs, _) = x.as_chunks::<DOF>();
+        let (ys, _) = y.as_chunks_mut::<DOF>();
+        assert!(xs.len() == n && ys.len() == n && n >= 2, "vector length must be 3 N");
+        let product = |(b, alpha): &Planar, x: &[f64; DOF]| {
+            [b[0][0] * x[0] + b[0][1] * x[1], b[1][0] * x[0] + b[1][1] * x[1], alpha * x[2]]
+        };
+        let (mut prev, mut cur) = (&xs[n - 1], &xs[0]);
+        for (i, (row, yi)) in self.rows.iter().zip(ys.iter_mut()).enumerate() {
+            let next = &xs[if i + 1 < n { i + 1 } else { 0 }];
+            let (a, b, c) = (product(&row[0], prev), product(&row[1], cur), product(&row[2], next));
+            for k in 0..DOF {
+                yi[k] += s * (a[k] + b[k] + c[k]);
+            }
+            (prev, cur) = (cur, next);
+        }
     }
 }
 
@@ -299,6 +359,37 @@ mod tests {
                 assert!((xi - bi).abs() < 1e-12, "N = {nodes}: {xi} vs {bi}");
             }
         }
+    }
+
+    #[test]
+    fn planar_and_summed_products_equal_the_dense_one() {
+        let nodes = 7;
+        let layout = Arc::new(BlockCyclic::new(nodes));
+        let mut a = layout.zeros();
+        for i in 0..nodes {
+            for o in 0..3 {
+                let j = (i + nodes + o - 1) % nodes;
+                for (r, c) in [(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)] {
+                    a.values[layout.block(i, j)[DOF * r + c]] = ((i * 31 + o * 7 + r * 3 + c) % 13) as f64 - 6.0;
+                }
+            }
+        }
+        let dense = BlockCyclicMat::from_csc(&layout, &a);
+        let planar = PlanarBlockCyclicMat::from_blocks(&dense).expect("planar structure");
+        let x: Vec<f64> = (0..3 * nodes).map(|i| (i as f64 * 0.7).sin()).collect();
+        let v: Vec<f64> = (0..3 * nodes).map(|i| (i as f64 * 0.3).cos()).collect();
+        let (mut y1, mut y2, mut y3) = (vec![1.0; 3 * nodes], vec![1.0; 3 * nodes], vec![1.0; 3 * nodes]);
+        dense.mul_add_vec(-2.0, &x, &mut y1);
+        planar.mul_add_vec(-2.0, &x, &mut y2);
+        assert!(y1.iter().zip(&y2).all(|(p, q)| (p - q).abs() < 1e-12), "planar product = dense product");
+        let sum: Vec<f64> = x.iter().zip(&v).map(|(p, q)| p + 0.5 * q).collect();
+        dense.mul_add_vec(1.5, &sum, &mut y1);
+        dense.mul_add_vec_sum(1.5, &x, 0.5, &v, &mut y3);
+        dense.mul_add_vec(-2.0, &x, &mut y3);
+        assert!(y1.iter().zip(&y3).all(|(p, q)| (p - q).abs() < 1e-12), "A (x + t v) without forming it");
+        // A block coupling rotation and displacement is not planar.
+        a.values[layout.block(3, 4)[DOF * 2]] = 1.0;
+        assert!(PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &a)).is_none());
     }
 
     #[test]

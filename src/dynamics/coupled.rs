@@ -176,14 +176,22 @@ impl LinearSystem for RingQuarterCar {
         y[0] += s * self.contact_terms(mode).0 * x[0];
     }
 
-    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]) {
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
         let ring = &self.ring;
         let up = ring.base_unit[1];
-        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load, inputs, rates);
+        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load, inputs);
         for k in 0..2 {
             y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * ring.base_unit[0][k]);
         }
         y[self.n_ring + 1] += s * self.imbalance;
+    }
+
+    /// The contact damper's far end moved with the road (the wheel centre is an unknown here).
+    fn impulse_add(&self, mode: u8, s: f64, delta: &Inputs, y: &mut [f64]) {
+        let up = self.ring.base_unit[1];
+        let p = s * self.rh * self.contact().input_impulse(mode, delta.road_z);
+        y[0] += p * up[0];
+        y[1] += p * up[1];
     }
 
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {

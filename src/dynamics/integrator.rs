@@ -82,10 +82,14 @@ pub struct IntegratorState {
     pub time: f64,
     pub u: Vec<f64>,
     pub v: Vec<f64>,
+    /// The (algorithmic) acceleration of the forces other than the input-rate forces: with
+    /// Newmark, M a = f(inputs) - C v - K u at `time`. The rate forces act as impulses on v.
     pub a: Vec<f64>,
     /// Inputs in effect at `time`.
     pub inputs: Inputs,
-    /// Rates (per second) of the inputs over the last interval.
+    /// The reported input rates (per second): the mean over the last maxStep seconds (see
+    /// [`Inputs::window_rate`]); they enter the outputs and the contact's open/closed decision,
+    /// while the dynamics receive the rate forces as exact impulses.
     pub rates: Inputs,
     /// The system's configuration (e.g. contact closed or open).
     pub mode: u8,
@@ -173,12 +177,10 @@ impl IntegratorState {
 /// above the subnormal range (2.2e-308).
 pub const FLUSH_BELOW: f64 = 1e-100;
 
-fn flush_tiny(x: &mut [f64]) {
-    for v in x {
-        if v.abs() < FLUSH_BELOW {
-            *v = 0.0;
-        }
-    }
+/// x, or 0 if |x| < FLUSH_BELOW (branch-free, so that loops over it vectorise).
+#[inline]
+fn flushed(x: f64) -> f64 {
+    if x.abs() < FLUSH_BELOW { 0.0 } else { x }
 }
 
 /// The most sub-steps one [`Integrator::advance`] call may take (about 4 s of computing at 128
@@ -201,6 +203,7 @@ pub struct Integrator<S: LinearSystem> {
     backup: IntegratorState,
     rhs: Vec<f64>,
     tmp: Vec<f64>,
+    u_new: Vec<f64>,
     v_new: Vec<f64>,
     a_new: Vec<f64>,
 }
@@ -223,6 +226,7 @@ impl<S: LinearSystem> Clone for Integrator<S> {
             backup: self.backup.clone(),
             rhs: self.rhs.clone(),
             tmp: self.tmp.clone(),
+            u_new: self.u_new.clone(),
             v_new: self.v_new.clone(),
             a_new: self.a_new.clone(),
         }
@@ -269,6 +273,7 @@ impl<S: LinearSystem> Integrator<S> {
             backup,
             rhs: vec![0.0; n],
             tmp: vec![0.0; n],
+            u_new: vec![0.0; n],
             v_new: vec![0.0; n],
             a_new: vec![0.0; n],
         };
@@ -306,7 +311,8 @@ impl<S: LinearSystem> Integrator<S> {
         Ok(())
     }
 
-    /// Sets displacement and velocity and the consistent acceleration M a = f - C v - K u.
+    /// Sets displacement and velocity and the consistent acceleration M a = f - C v - K u (f of
+    /// the input values; the rate forces act as impulses during steps).
     pub fn set_motion(&mut self, u: &[f64], v: &[f64]) -> Result<()> {
         let n = self.sys.dim();
         if u.len() != n || v.len() != n {
@@ -319,7 +325,7 @@ impl<S: LinearSystem> Integrator<S> {
         s.u.copy_from_slice(u);
         s.v.copy_from_slice(v);
         self.tmp.iter_mut().for_each(|x| *x = 0.0);
-        self.sys.forcing_add(s.mode, 1.0, &s.inputs, &s.rates, &mut self.tmp);
+        self.sys.forcing_add(s.mode, 1.0, &s.inputs, &mut self.tmp);
         self.sys.damping_mul_add(s.mode, -1.0, v, &mut self.tmp);
         self.sys.stiffness_mul_add(s.mode, -1.0, u, &mut self.tmp);
         for ((a, t), m) in s.a.iter_mut().zip(&self.tmp).zip(self.sys.mass()) {
@@ -333,14 +339,19 @@ impl<S: LinearSystem> Integrator<S> {
         self.sys.outputs(&self.state)
     }
 
-    /// Advances by `h` seconds to the new `inputs`.
+    /// Advances by `h` seconds (any h > 0, down to the smallest positive double) to the new
+    /// `inputs`.
     ///
     /// The request is split into ceil(h / maxStep) equal steps. The inputs are interpolated
     /// linearly across h, from the value in effect at the start (the previous value) to the new
     /// one, which is reached at the end of the interval: the forcing stays continuous (a jump
     /// would ring the undamped stiff modes), and an input that is linear over the interval is
-    /// followed exactly. Input rates (for dampers driven by a moving wheel centre or road) are
-    /// the slopes of that interpolation. On error the state is left unchanged.
+    /// followed exactly. The forces proportional to input rates (dampers driven by a moving
+    /// wheel centre or road) have the constant rate of that interpolation over each step; they
+    /// are applied as their exact impulse B (input change), so an input that jumps within a
+    /// vanishing h gives the velocity impulse it physically is, and no division by h can
+    /// overflow. The rates reported afterwards (outputs, contact decisions) are the mean over
+    /// the last maxStep ([`Inputs::window_rate`]). On error the state is left unchanged.
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<()> {
         if !(h.is_finite() && h > 0.0) {
             return Err(Error::Invalid(format!("step h = {h} s must be finite and > 0")));
@@ -364,7 +375,7 @@ impl<S: LinearSystem> Integrator<S> {
         } else {
             self.backup.steps.clone_from(&self.state.steps);
         }
-        self.state.rates = Inputs::rate(&start, inputs, h);
+        self.state.rates = Inputs::window_rate(&Inputs::delta(&start, inputs), &saved_rates, h, self.max_step);
         let t0 = self.state.time;
         for j in 1..=steps {
             let next = if j == steps { *inputs } else { Inputs::lerp(&start, inputs, j as f64 / steps as f64) };
@@ -389,9 +400,9 @@ impl<S: LinearSystem> Integrator<S> {
         let mut mode = self.state.mode;
         for attempt in 0..2 {
             self.trial(dt, next, mode)?;
-            self.sys.check_state(&self.rhs, next)?;
+            self.sys.check_state(&self.u_new, next)?;
             let s = &self.state;
-            let wanted = self.sys.mode_for(mode, &self.rhs, &self.v_new, next, &s.rates);
+            let wanted = self.sys.mode_for(mode, &self.u_new, &self.v_new, next, &s.rates);
             if wanted == mode || attempt == 1 {
                 break;
             }
@@ -399,53 +410,91 @@ impl<S: LinearSystem> Integrator<S> {
         }
         // Accept: the trial state becomes the state.
         let s = &mut self.state;
-        s.u.copy_from_slice(&self.rhs);
+        std::mem::swap(&mut s.u, &mut self.u_new);
         std::mem::swap(&mut s.v, &mut self.v_new);
         std::mem::swap(&mut s.a, &mut self.a_new);
-        flush_tiny(&mut s.u);
-        flush_tiny(&mut s.v);
-        flush_tiny(&mut s.a);
         s.inputs = *next;
         s.mode = mode;
         s.time += dt;
         Ok(())
     }
 
-    /// Computes the state after a step of dt in configuration `mode` into (rhs, v_new, a_new)
+    /// Computes the state after a step of dt in configuration `mode` into (u_new, v_new, a_new)
     /// without touching the current state.
+    ///
+    /// Acceleration form. The impulse p of the rate forces over the step (a constant force p / dt,
+    /// integrated exactly) enters the predictors
+    ///   u~ = u + dt v + (1/2 - beta) dt^2 a + (dt / 2) M^-1 p,   v~ = v + (1 - gamma) dt a + M^-1 p,
+    /// and with u_{n+1} = u~ + beta dt^2 a_{n+1}, v_{n+1} = v~ + gamma dt a_{n+1} the balance at
+    /// t_{n+1-alpha}, M a_{n+1-alpha_m} + C v_{n+1-alpha_f} + K u_{n+1-alpha_f} = f_{n+1-alpha_f}, reads
+    ///   ((1 - alpha_m) M + (1 - alpha_f) gamma dt C + (1 - alpha_f) beta dt^2 K) a_{n+1}
+    ///     = (1 - alpha_f) f_{n+1} + alpha_f f_n - alpha_m M a
+    ///       - C ((1 - alpha_f) v~ + alpha_f v) - K ((1 - alpha_f) u~ + alpha_f u).
+    /// As dt tends to zero the matrix tends to (1 - alpha_m) M and every update adds a term of
+    /// order dt to a value that is kept: no digit is lost (the displacement form divides the
+    /// round-off of u by beta dt^2).
     fn trial(&mut self, dt: f64, next: &Inputs, mode: u8) -> Result<()> {
         let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
         let slot = self.factor_for(dt, mode)?;
-        let (c0, c1, c2, c3) = (1.0 / (beta * dt * dt), gamma / (beta * dt), 1.0 / (beta * dt), 0.5 / beta - 1.0);
-        let (c4, c5) = (gamma / beta - 1.0, dt * (0.5 * gamma / beta - 1.0));
-        let (wf, wm) = (1.0 - alpha_f, 1.0 - alpha_m);
+        let (wf, half_dt2) = (1.0 - alpha_f, 0.5 * dt * dt);
         let sys = &self.sys;
         let s = &self.state;
         let n = s.u.len();
-        // Right-hand side of the balance at t_{n+1-alpha} (alpha_m = alpha_f = 0: Newmark).
         let (m, u, v, a) = (&sys.mass()[..n], &s.u[..n], &s.v[..n], &s.a[..n]);
-        let (rhs, tmp) = (&mut self.rhs[..n], &mut self.tmp[..n]);
-        for i in 0..n {
-            rhs[i] = m[i] * (wm * (c0 * u[i] + c2 * v[i] + c3 * a[i]) - alpha_m * a[i]);
-            tmp[i] = wf * (c1 * u[i] + c4 * v[i] + c5 * a[i]) - alpha_f * v[i];
+        let (rhs, q) = (&mut self.rhs[..n], &mut self.tmp[..n]);
+        let (u_new, v_new) = (&mut self.u_new[..n], &mut self.v_new[..n]);
+        // q = M^-1 p, p the impulse of the rate forces (none while the inputs hold still).
+        let delta = Inputs::delta(&s.inputs, next);
+        let impulse = delta.to_array().iter().any(|&d| d != 0.0);
+        if impulse {
+            q.fill(0.0);
+            sys.impulse_add(mode, 1.0, &delta, q);
         }
-        sys.forcing_add(mode, wf, next, &s.rates, rhs);
-        sys.damping_mul_add(mode, 1.0, tmp, rhs);
-        if alpha_f != 0.0 {
-            sys.forcing_add(mode, alpha_f, &s.inputs, &s.rates, rhs);
-            sys.stiffness_mul_add(mode, -alpha_f, u, rhs);
+        // The predictors u~, v~ into u_new, v_new; rhs starts at -alpha_m M a.
+        let (cu, cv) = ((1.0 - 2.0 * beta) * half_dt2, (1.0 - gamma) * dt);
+        for i in 0..n {
+            u_new[i] = u[i] + dt * v[i] + cu * a[i];
+            v_new[i] = v[i] + cv * a[i];
+            rhs[i] = 0.0;
+        }
+        if impulse {
+            for i in 0..n {
+                let qi = q[i] / m[i];
+                u_new[i] += 0.5 * dt * qi;
+                v_new[i] += qi;
+            }
+        }
+        if alpha_m != 0.0 {
+            for i in 0..n {
+                rhs[i] = -alpha_m * m[i] * a[i];
+            }
+        }
+        // The right-hand side (alpha_m = alpha_f = 0, Newmark: f_{n+1} - C v~ - K u~).
+        sys.forcing_add(mode, wf, next, rhs);
+        if alpha_f == 0.0 {
+            sys.internal_force_add(mode, -1.0, u_new, v_new, rhs);
+        } else {
+            sys.forcing_add(mode, alpha_f, &s.inputs, rhs);
+            let (ut, vt) = (q, &mut self.a_new[..n]);
+            for i in 0..n {
+                ut[i] = wf * u_new[i] + alpha_f * u[i];
+                vt[i] = wf * v_new[i] + alpha_f * v[i];
+            }
+            sys.internal_force_add(mode, -1.0, ut, vt, rhs);
         }
         self.cache[slot].factor.solve_in_place(rhs)?;
         if !rhs.iter().all(|x| x.is_finite()) {
             return Err(Error::Linalg("time step produced a non-finite state".into()));
         }
-        // Newmark updates of a and v from the new displacement.
-        let (v_new, a_new) = (&mut self.v_new[..n], &mut self.a_new[..n]);
+        // Newmark updates from the new acceleration; values below FLUSH_BELOW become zeros.
+        let (b2, g1) = (beta * dt * dt, gamma * dt);
         for i in 0..n {
-            let an = c0 * (rhs[i] - u[i]) - c2 * v[i] - c3 * a[i];
-            v_new[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an);
-            a_new[i] = an;
+            let ai = flushed(rhs[i]);
+            rhs[i] = ai;
+            u_new[i] = flushed(u_new[i] + b2 * ai);
+            v_new[i] = flushed(v_new[i] + g1 * ai);
         }
+        std::mem::swap(&mut self.a_new, &mut self.rhs);
         Ok(())
     }
 
@@ -469,14 +518,9 @@ impl<S: LinearSystem> Integrator<S> {
             self.cache[k].last_used = self.clock;
             return Ok(k);
         }
-        let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
-        // The effective matrix (1 - alpha_m) c0 M + (1 - alpha_f) c1 C + (1 - alpha_f) K.
-        let factor = self.sys.factorise(
-            mode,
-            (1.0 - alpha_m) / (beta * dt * dt),
-            (1.0 - alpha_f) * gamma / (beta * dt),
-            1.0 - alpha_f,
-        )?;
+        // The effective matrix of the acceleration form (see `trial`).
+        let (a, b, c) = self.effective_weights(dt);
+        let factor = self.sys.factorise(mode, a, b, c)?;
         self.factorisations += 1;
         let entry = CacheEntry { dt, mode, factor, last_used: self.clock };
         if self.cache.len() < CACHE_SIZE {
@@ -489,10 +533,11 @@ impl<S: LinearSystem> Integrator<S> {
         }
     }
 
-    /// The weights (a, b, c) of the effective matrix a M + b C + c K for step dt.
+    /// The weights (a, b, c) of the effective matrix a M + b C + c K for step dt (acceleration
+    /// form: (1 - alpha_m) M + (1 - alpha_f) gamma dt C + (1 - alpha_f) beta dt^2 K).
     pub fn effective_weights(&self, dt: f64) -> (f64, f64, f64) {
         let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
-        ((1.0 - alpha_m) / (beta * dt * dt), (1.0 - alpha_f) * gamma / (beta * dt), 1.0 - alpha_f)
+        (1.0 - alpha_m, (1.0 - alpha_f) * gamma * dt, (1.0 - alpha_f) * beta * dt * dt)
     }
 
     /// Number of cached factorisations (for tests and diagnostics).

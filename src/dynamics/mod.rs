@@ -71,10 +71,23 @@ impl Inputs {
         Inputs::from_array(std::array::from_fn(|k| x[k] + s * (y[k] - x[k])))
     }
 
-    /// (b - a) / h: the rates of the linear interpolation over an interval h.
-    pub fn rate(a: &Inputs, b: &Inputs, h: f64) -> Inputs {
+    /// b - a: the increments of the inputs from a to b.
+    pub fn delta(a: &Inputs, b: &Inputs) -> Inputs {
         let (x, y) = (a.to_array(), b.to_array());
-        Inputs::from_array(std::array::from_fn(|k| (y[k] - x[k]) / h))
+        Inputs::from_array(std::array::from_fn(|k| y[k] - x[k]))
+    }
+
+    /// The input rates (per second) reported after an interval of h seconds over which the inputs
+    /// changed by `delta`, with `previous` the rates reported before it: the mean rate over the
+    /// last `window` seconds, assuming the previous rates held before the interval. For
+    /// h >= window that is delta / h, the slope of the linear interpolation; a shorter interval
+    /// gives (delta + (window - h) previous) / window, which stays finite as h tends to zero (an
+    /// input jump in a vanishing interval counts as the mean rate delta / window).
+    pub fn window_rate(delta: &Inputs, previous: &Inputs, h: f64, window: f64) -> Inputs {
+        let (d, r) = (delta.to_array(), previous.to_array());
+        Inputs::from_array(std::array::from_fn(|k| {
+            if h >= window { d[k] / h } else { (d[k] + (window - h) * r[k]) / window }
+        }))
     }
 }
 
@@ -111,15 +124,29 @@ pub trait LinearSystem: Send + Sync + 'static {
     fn damping_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]);
     /// y += s K x in configuration `mode`.
     fn stiffness_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]);
-    /// y += s f for the inputs and their rates (per second) in configuration `mode`.
-    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]);
+    /// y += s (C v + K u) in configuration `mode`: the internal forces of a state, which a
+    /// system may compute in fewer operations than the two products.
+    fn internal_force_add(&self, mode: u8, s: f64, u: &[f64], v: &[f64], y: &mut [f64]) {
+        self.damping_mul_add(mode, s, v, y);
+        self.stiffness_mul_add(mode, s, u, y);
+    }
+    /// y += s f for the input values in configuration `mode`: the forces that depend on the
+    /// values (and constant ones), not on the input rates.
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]);
+    /// y += s B delta: the impulse (N s, or per unit length) of the forces proportional to the
+    /// input rates, B d(inputs)/dt (dampers driven by a moving wheel centre or road), over an
+    /// interval in which the inputs change by `delta` at a constant rate, in configuration
+    /// `mode`. The integrator applies it as exactly that impulse, whatever the interval's
+    /// length, so that no division by the step size is needed.
+    fn impulse_add(&self, _mode: u8, _s: f64, _delta: &Inputs, _y: &mut [f64]) {}
     /// A factorisation of a M + b C + c K in configuration `mode`.
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>>;
     /// The configuration at rest in the reference state with these inputs.
     fn initial_mode(&self, _inputs: &Inputs) -> u8 {
         0
     }
-    /// The configuration a trial state (u, v) at the end of a step calls for.
+    /// The configuration a trial state (u, v) at the end of a step calls for (`rates`: the
+    /// reported input rates, see [`Inputs::window_rate`]).
     fn mode_for(&self, mode: u8, _u: &[f64], _v: &[f64], _inputs: &Inputs, _rates: &Inputs) -> u8 {
         mode
     }

@@ -120,7 +120,7 @@ impl LinearSystem for QuarterCar {
         y[1] -= f;
     }
 
-    fn forcing_add(&self, _mode: u8, s: f64, inputs: &Inputs, _rates: &Inputs, y: &mut [f64]) {
+    fn forcing_add(&self, _mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
         y[1] += s * (inputs.hub_force_z - self.params.static_hub_force());
     }
 

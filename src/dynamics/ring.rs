@@ -5,7 +5,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use crate::dynamics::block::{BlockCyclicLu, BlockCyclicMat};
+use crate::dynamics::block::{BlockCyclicLu, BlockCyclicMat, PlanarBlockCyclicMat};
 use crate::dynamics::{Inputs, IntegratorState, LinearSystem, Solve};
 use crate::error::{Error, Result};
 use crate::ring::frame;
@@ -95,10 +95,16 @@ impl Contact {
     }
 
     /// The part of the upward base force that is not proportional to the base motion (which the
-    /// contact spring and damper add to K and C while closed): the road moving the spring's far
-    /// end (closed), or the stationary load released (open).
-    pub(crate) fn input_force(&self, mode: u8, load: f64, inputs: &Inputs, rates: &Inputs) -> f64 {
-        if mode == CLOSED { self.stiffness * inputs.road_z + self.damping * rates.road_z } else { -load }
+    /// contact spring and damper add to K and C while closed) nor to the road's rate: the road
+    /// moving the spring's far end (closed), or the stationary load released (open).
+    pub(crate) fn input_force(&self, mode: u8, load: f64, inputs: &Inputs) -> f64 {
+        if mode == CLOSED { self.stiffness * inputs.road_z } else { -load }
+    }
+
+    /// The impulse of the upward base force of the damper's far end moved by the road by
+    /// `road_dz` (closed), N s.
+    pub(crate) fn input_impulse(&self, mode: u8, road_dz: f64) -> f64 {
+        if mode == CLOSED { self.damping * road_dz } else { 0.0 }
     }
 
     /// Contact spring and damper (N/m, N s/m) in configuration `mode`.
@@ -138,6 +144,8 @@ pub struct LinearRing {
     pub(crate) m_diag: Vec<f64>,
     pub(crate) c_blocks: BlockCyclicMat,
     pub(crate) k_blocks: BlockCyclicMat,
+    /// The gyroscopic C alone (planar blocks): C + alphaM M + betaK K = c_damped.
+    gyro: PlanarBlockCyclicMat,
     /// Force per unit length per newton of base force (x, z): non-zero at node 0 only.
     pub(crate) base_unit: [[f64; 2]; 2],
     /// Force per unit length per metre of wheel-centre displacement (x, z).
@@ -193,6 +201,10 @@ impl LinearRing {
         let hub_static = ring.hub_force(&matrices.q_stationary);
         let c_blocks = BlockCyclicMat::from_csc(&layout, &c_damped);
         let k_blocks = BlockCyclicMat::from_csc(&layout, &matrices.K);
+        let gyro =
+            PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &matrices.C)).ok_or_else(|| {
+                Error::Linalg("the gyroscopic matrix couples displacements and rotations (75)-(76)".into())
+            })?;
         let r_dtheta = ring.params().R * ring.params().dtheta();
         let load = ring.params().F;
         let q_max = matrices.q_stationary.chunks_exact(DOF).fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs()));
@@ -204,6 +216,7 @@ impl LinearRing {
             m_diag,
             c_blocks,
             k_blocks,
+            gyro,
             base_unit,
             hub_unit,
             g,
@@ -270,25 +283,43 @@ impl LinearSystem for LinearRing {
         y[0] += s * kc * x[0];
     }
 
-    /// Base force at node 0, spring ends moved by the hub displacement and, with betaK, the
-    /// sidewall dampers driven by the hub velocity; with a road contact, the road moving the far
-    /// end of the contact spring (closed) or the stationary load released (lift-off).
-    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, rates: &Inputs, y: &mut [f64]) {
-        let bk = self.rayleigh.beta_k;
-        let (dx, dz) = (s * (inputs.hub_x + bk * rates.hub_x), s * (inputs.hub_z + bk * rates.hub_z));
-        let (hx, hz) = (&self.hub_unit[0][..y.len()], &self.hub_unit[1][..y.len()]);
-        for i in 0..y.len() {
-            y[i] += dx * hx[i] + dz * hz[i];
+    /// (C + alphaM M + betaK K) v + K u as K (u + betaK v) + C v + alphaM M v: one dense block
+    /// product and the gyroscopic one (five entries per block) instead of two dense products.
+    fn internal_force_add(&self, mode: u8, s: f64, u: &[f64], v: &[f64], y: &mut [f64]) {
+        let Rayleigh { alpha_m, beta_k } = self.rayleigh;
+        self.k_blocks.mul_add_vec_sum(s, u, beta_k, v, y);
+        self.gyro.mul_add_vec(s, v, y);
+        if alpha_m != 0.0 {
+            for ((yi, m), vi) in y.iter_mut().zip(&self.m_diag).zip(v) {
+                *yi += s * alpha_m * m * vi;
+            }
         }
+        let (kc, cc) = self.contact_terms(mode);
+        y[0] += s * (kc * u[0] + cc * v[0]);
+    }
+
+    /// Base force at node 0 and the sidewall spring ends moved by the hub displacement; with a
+    /// road contact, the road moving the far end of the contact spring (closed) or the
+    /// stationary load released (lift-off).
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
+        self.hub_add(s * inputs.hub_x, s * inputs.hub_z, y);
         for (k, yk) in y.iter_mut().take(2).enumerate() {
             *yk += s * (inputs.base_fx * self.base_unit[0][k] + inputs.base_fz * self.base_unit[1][k]);
         }
         if let Some(c) = self.contact {
-            // An upward force at the base is radially inward: base_unit[1] per newton.
-            let up = self.base_unit[1];
-            let f = if mode == CLOSED { c.stiffness * inputs.road_z + c.damping * rates.road_z } else { -self.load };
-            y[0] += s * f * up[0];
-            y[1] += s * f * up[1];
+            self.base_up_add(s * c.input_force(mode, self.load, inputs), y);
+        }
+    }
+
+    /// With betaK, the sidewall dampers' far ends moved with the wheel centre; with a road
+    /// contact (closed), the contact damper's far end moved with the road.
+    fn impulse_add(&self, mode: u8, s: f64, delta: &Inputs, y: &mut [f64]) {
+        let bk = self.rayleigh.beta_k;
+        if bk != 0.0 {
+            self.hub_add(s * bk * delta.hub_x, s * bk * delta.hub_z, y);
+        }
+        if let Some(c) = self.contact {
+            self.base_up_add(s * c.input_impulse(mode, delta.road_z), y);
         }
     }
 
@@ -357,6 +388,24 @@ impl LinearSystem for LinearRing {
 }
 
 impl LinearRing {
+    /// y += the forces per unit length of the sidewall springs' far ends moved by (dx, dz) m.
+    fn hub_add(&self, dx: f64, dz: f64, y: &mut [f64]) {
+        if dx == 0.0 && dz == 0.0 {
+            return;
+        }
+        let (hx, hz) = (&self.hub_unit[0][..y.len()], &self.hub_unit[1][..y.len()]);
+        for i in 0..y.len() {
+            y[i] += dx * hx[i] + dz * hz[i];
+        }
+    }
+
+    /// y += an upward force f at the base node, N (radially inward: base_unit[1] per newton).
+    fn base_up_add(&self, f: f64, y: &mut [f64]) {
+        let up = self.base_unit[1];
+        y[0] += f * up[0];
+        y[1] += f * up[1];
+    }
+
     /// The largest |u| or |w| of the deformation at any node (the vibration u without the rigid
     /// translation by the wheel-centre inputs; plus the stationary displacement if `total`), m,
     /// and the node.

@@ -221,8 +221,9 @@ impl RingTire {
     }
 }
 
-/// Version of the model's FMU-state payload.
-const PAYLOAD_VERSION: u32 = 2;
+/// Version of the model's FMU-state payload. 3: the integrator's acceleration excludes the
+/// input-rate (damper) forces, which act as impulses, and its rates are the mean over maxStep.
+const PAYLOAD_VERSION: u32 = 3;
 
 /// The vibration amplitude (as a fraction of R) above which a warning is logged.
 const AMPLITUDE_WARNING: f64 = 0.05;
