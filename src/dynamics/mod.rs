@@ -7,11 +7,15 @@
 //! - [`Method::GeneralizedAlpha`] (Chung and Hulbert 1993) with spectral radius rho_inf in
 //!   [0, 1], which damps the grid-scale modes (tens of kHz) while staying second order.
 //!
-//! The effective matrix is factorised once per step size (and configuration, e.g. a contact
-//! open or closed) and kept in a small cache, so a master alternating a few step sizes does not
-//! refactor. A request to advance by H is split into ceil(H / maxStep) equal steps; the inputs
-//! are interpolated linearly across H from their previous value to the new one (see
-//! [`Integrator::advance`]).
+//! Both are taken in acceleration form: each step solves
+//! ((1 - alpha_m) M + (1 - alpha_f) gamma dt C + (1 - alpha_f) beta dt^2 K) a_{n+1} = ..., whose
+//! matrix tends to M as dt tends to zero, so that any step down to the smallest positive double
+//! is exact (no update divides by dt). The effective matrix is factorised once per step size (and
+//! configuration, e.g. a contact open or closed) and kept in a small cache, so a master
+//! alternating a few step sizes does not refactor. A request to advance by H is split into
+//! ceil(H / maxStep) equal steps; the inputs are interpolated linearly across H from their
+//! previous value to the new one, and the forces proportional to input rates (dampers) act as
+//! their exact impulses (see [`Integrator::advance`]).
 
 pub mod block;
 mod coupled;

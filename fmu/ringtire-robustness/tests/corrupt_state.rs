@@ -173,14 +173,15 @@ fn other_versions_models_and_guids_are_refused_by_name() {
     cases.push(("another GUID", with_checksum(g), "GUID"));
     // The model payload's version: the u32 before the payload length (u64) and the payload.
     let payload_version_at = {
-        // Search backwards for the model state version (2) followed by a plausible length.
+        // Search backwards for the model state version followed by a plausible length.
+        let version = <ringtire_fmu::RingTire as fmi2_cs::Model>::STATE_VERSION;
         let n = blob.len() - 8;
         (0..n - 12)
             .rev()
             .find(|&k| {
                 let ver = u32::from_le_bytes(blob[k..k + 4].try_into().expect("4"));
                 let len = u64::from_le_bytes(blob[k + 4..k + 12].try_into().expect("8"));
-                ver == 2 && k + 12 + len as usize == n
+                ver == version && k + 12 + len as usize == n
             })
             .expect("the payload header")
     };
