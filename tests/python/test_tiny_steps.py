@@ -135,6 +135,8 @@ def _clock(stop: float, h: float = H) -> List[float]:
 
 @pytest.mark.parametrize("stop", [0.2, 1.0])
 def test_the_omsimulator_clock_on_ringtire(stop):
+    """A 150 Hz base force with the accumulated clock to `stop`, then 200 more steps (a master
+    that goes on after a stop at an event): the same outputs as with the exact clock t_k = k h."""
     steps = _clock(stop)
     n = len(steps) - 1
     assert steps[-1] < 1e-13 and all(s == H for s in steps[:-1]), steps[-3:]
@@ -156,15 +158,16 @@ def test_the_omsimulator_clock_on_ringtire(stop):
         finally:
             s.close()
 
-    accumulated = run(steps)
-    exact = run([H] * n)  # t_k = k h, no final step
-    drift = np.max(np.abs(accumulated[:n, 0] - exact[:, 0])) / LOAD
+    accumulated = run(steps + [H] * 200)
+    exact = run([H] * (n + 200))  # t_k = k h, no tiny step
     last = abs(accumulated[n, 0] - accumulated[n - 1, 0]) / LOAD
+    drift = np.max(np.abs(np.delete(accumulated[:, 0], n) - exact[:, 0])) / LOAD
     print(f"stop {stop} s: final step {steps[-1]:.3e} s changes hubFz by {last:.1e} of the load; "
-          f"accumulated vs exact clock {drift:.1e}")
-    assert drift < 1e-9
+          f"accumulated vs exact clock, before and 200 steps after it: {drift:.1e}")
     # The final step: the input changes by 100 N * 2 pi f * (final step) < 1e-8 N.
     assert last < 1e-9
+    # Before it the clocks differ by round-off; after it by a time shift of the final step.
+    assert drift < 1e-9
     assert np.all(np.isfinite(accumulated))
 
 
