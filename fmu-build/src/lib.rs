@@ -10,6 +10,7 @@ use std::process::Command;
 use fmi2_cs::{Causality, ModelDescription, ScalarVariable, VarType, model_description_xml};
 
 pub mod docs;
+pub mod licenses;
 pub use docs::DocFigure;
 
 /// What it takes to package one FMU.
@@ -194,12 +195,24 @@ pub fn documentation_html(spec: &FmuSpec) -> String {
             html.push_str(&variable_row(d, v));
         }
     }
-    html.push_str("</table>\n</body>\n</html>\n");
+    html.push_str("</table>\n");
+    let _ = write!(
+        html,
+        "\n<h2>Licenses</h2>\n<p>{name} is licensed under {license}, at your option: \
+         <a href=\"licenses/LICENSE-MIT\">licenses/LICENSE-MIT</a>, \
+         <a href=\"licenses/LICENSE-APACHE\">licenses/LICENSE-APACHE</a>. Its shared library also contains \
+         the Rust standard library and third-party crates, listed with their licenses and notices in \
+         <a href=\"licenses/THIRD-PARTY.md\">licenses/THIRD-PARTY.md</a>.</p>\n",
+        name = escape(d.model_name),
+        license = escape(env!("CARGO_PKG_LICENSE")),
+    );
+    html.push_str("</body>\n</html>\n");
     html
 }
 
 /// Writes `<out_dir>/<modelIdentifier>.fmu` from the shared library at `library`, with the
-/// documentation's pictures drawn now (the same bytes every time: the zip is deterministic).
+/// documentation's pictures drawn now and the licenses of `documentation/licenses/` (the
+/// embedded crates from `cargo metadata`), the same bytes every time: the zip is deterministic.
 pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     let xml = model_description(spec)?;
     let so = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
@@ -225,6 +238,8 @@ pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathB
         ("documentation/index.html".into(), doc.as_bytes(), 0o644),
     ];
     entries.extend(pictures.iter().map(|(name, png)| (name.clone(), png.as_slice(), 0o644)));
+    let licenses = licenses::license_entries(spec)?;
+    entries.extend(licenses.iter().map(|(name, text)| (name.clone(), text.as_slice(), 0o644)));
     for (name, data, mode) in entries {
         zip.start_file(name.as_str(), options.unix_permissions(mode)).map_err(|e| format!("zip {name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
