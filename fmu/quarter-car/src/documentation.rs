@@ -24,5 +24,6 @@ The coupling error is first order in the communication step (about 0.7 % on the 
 wheel-centre force over a 10 mm bump at 100 rad/s with 1e-4 s Jacobi steps). Keep RingTire's light
 default damping: an undamped tyre ring co-simulated with a one-step coupling delay grows unstable.
 The integrator is the trapezoidal rule (unconditionally stable), with internal steps of at most
-<code>maxStep</code>.</p>
+<code>maxStep</code>, taken in acceleration form: every <code>h</code> &gt; 0 is accepted, down to the
+smallest positive double, and a step far below <code>maxStep</code> changes nothing it should not.</p>
 "#;

@@ -49,6 +49,16 @@ master that samples a known signal at the start of each step sees it delayed by 
 <code>t</code>. A step of <code>h</code> is split into ceil(<code>h</code> / <code>maxStep</code>) equal
 internal steps; the effective matrix is factorised once per internal step size and cached, so
 variable communication steps are cheap.</p>
+<p>Every <code>h</code> &gt; 0 is accepted, down to the smallest positive double: each internal step
+solves for the new acceleration, whose matrix tends to the mass matrix as the step shrinks, so a
+step far below <code>maxStep</code> (such as the last step of 1e-14 s that floating-point master clocks
+end runs with) changes nothing it should not. The dampers driven by an input (the sidewall dampers
+<code>betaK</code> by <code>hubX</code>/<code>hubZ</code>, the contact damper <code>cContact</code> by
+<code>roadZ</code>) act on the ring with their exact impulse, damping times the input's change over
+the step, whatever <code>h</code> is: an input that jumps within a vanishing step gives the velocity
+impulse it physically is. The damper forces in the outputs and the contact's open/closed decision
+use the input rate averaged over the last <code>maxStep</code> seconds (the slope of the last step when
+<code>h</code> &gt;= <code>maxStep</code>).</p>
 
 <h2>Validity range and recommended settings</h2>
 <ul>
