@@ -1,5 +1,7 @@
 //! `ringtire`: static shapes, modes and frequency responses of the ring tire model.
 
+mod stability;
+
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
@@ -11,6 +13,7 @@ use ringtire::road::{RandomRoad, RoadProfile};
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
 use ringtire_plot::{CampbellFigure, FrfFigure, FrfMapFigure, ModeShapesFigure, ShapeFigure};
 use serde::Serialize;
+use stability::Stability;
 
 /// Writes a line to standard output; a closed pipe (`ringtire ... | head`) ends the program
 /// quietly, any other failure is an error.
@@ -542,6 +545,11 @@ struct StaticOut {
     linear: bool,
     scheme: Scheme,
     nodes: usize,
+    /// Both contact-point stiffnesses > 0.
+    statically_stable: bool,
+    /// Contact-point stiffness [longitudinal, vertical], N/m (null if it could not be computed).
+    contact_stiffness: Option<[f64; 2]>,
+    warnings: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -550,6 +558,20 @@ struct ModeOut {
     frequency_hz: f64,
     wave_number: usize,
     growth_rate_per_s: f64,
+    /// The growth rate is positive (beyond the eigensolver's noise): a vibration in it grows.
+    growing: bool,
+}
+
+impl ModeOut {
+    fn new(index: usize, m: &ringtire::Mode) -> Self {
+        ModeOut {
+            index,
+            frequency_hz: m.frequency_hz,
+            wave_number: m.wave_number,
+            growth_rate_per_s: m.growth_rate,
+            growing: stability::grows(m),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -577,6 +599,8 @@ fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Static { model, verbose, json } => {
             let (ring, st) = model.solve()?;
+            let check = Stability::of(&ring.linearise(&st));
+            let warnings = stability::static_warnings(std::slice::from_ref(&check), "");
             let [fx, fz] = ring.hub_force(&st.q);
             let out = StaticOut {
                 base_u_m: st.q[0],
@@ -592,6 +616,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 linear: st.linear,
                 scheme: ring.scheme(),
                 nodes: ring.nodes(),
+                statically_stable: check.is_stable(),
+                contact_stiffness: check.stiffness(),
+                warnings,
             };
             if verbose {
                 eprintln!("{:>8} {:>4} {:>14} {:>14} {:>14}", "lambda", "it", "residual N/m", "relative", "increment");
@@ -621,7 +648,11 @@ fn run(cli: Cli) -> Result<(), String> {
                     out.continuation_steps
                 );
                 out!("residual            {:.3e} N/m ({:.3e} relative)", out.residual, out.residual_relative);
+                if let Some([kx, kz]) = out.contact_stiffness {
+                    out!("contact stiffness   {kz:.6e} N/m vertical, {kx:.6e} N/m longitudinal");
+                }
             }
+            stability::print(&out.warnings);
         }
         Command::Modes { model, count, base, plot, amplitude, out: dest, json } => {
             if plot {
@@ -642,6 +673,14 @@ fn run(cli: Cli) -> Result<(), String> {
                     amplitude,
                 )
                 .map_err(|e| e.to_string())?;
+                // The figure keeps the stationary displacement only: solve again for the matrices.
+                let (ring, st) = model.solve()?;
+                let check = Stability::of(&ring.linearise(&st));
+                let mut warnings = stability::static_warnings(std::slice::from_ref(&check), "");
+                for g in &fig.groups {
+                    let what = if g.base == Base::Free { "free-base " } else { "fixed-base " };
+                    warnings.extend(stability::growth_warning(&g.modes, p.Omega, what));
+                }
                 let files = dest.write(&fig, "modes", json)?;
                 if json {
                     let groups: Vec<_> = fig
@@ -650,18 +689,21 @@ fn run(cli: Cli) -> Result<(), String> {
                         .map(|g| {
                             serde_json::json!({
                                 "base": g.base,
-                                "modes": g.modes.iter().enumerate().map(|(k, m)| ModeOut {
-                                    index: k + 1,
-                                    frequency_hz: m.frequency_hz,
-                                    wave_number: m.wave_number,
-                                    growth_rate_per_s: m.growth_rate,
-                                }).collect::<Vec<_>>(),
+                                "modes": g.modes.iter().enumerate().map(|(k, m)| ModeOut::new(k + 1, m))
+                                    .collect::<Vec<_>>(),
                             })
                         })
                         .collect();
-                    let v = serde_json::json!({ "files": files, "groups": groups });
+                    let v = serde_json::json!({
+                        "files": files,
+                        "groups": groups,
+                        "statically_stable": check.is_stable(),
+                        "contact_stiffness": check.stiffness(),
+                        "warnings": warnings,
+                    });
                     out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
                 }
+                stability::print(&warnings);
                 return Ok(());
             }
             let count = count.unwrap_or(20);
@@ -669,17 +711,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 return Err(format!("--count = {count} must be in [1, 2000]"));
             }
             let (ring, st) = model.solve()?;
-            let modes = ring.linearise(&st).modes(count, base).map_err(|e| e.to_string())?;
-            let out: Vec<ModeOut> = modes
-                .iter()
-                .enumerate()
-                .map(|(k, m)| ModeOut {
-                    index: k + 1,
-                    frequency_hz: m.frequency_hz,
-                    wave_number: m.wave_number,
-                    growth_rate_per_s: m.growth_rate,
-                })
-                .collect();
+            let matrices = ring.linearise(&st);
+            let modes = matrices.modes(count, base).map_err(|e| e.to_string())?;
+            let mut warnings = stability::static_warnings(&[Stability::of(&matrices)], "");
+            warnings.extend(stability::growth_warning(&modes, ring.params().Omega, ""));
+            let out: Vec<ModeOut> = modes.iter().enumerate().map(|(k, m)| ModeOut::new(k + 1, m)).collect();
             if json {
                 out!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
             } else {
@@ -688,6 +724,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     out!("{:4} {:12.4} {:5} {:14.3e}", m.index, m.frequency_hz, m.wave_number, m.growth_rate_per_s);
                 }
             }
+            stability::print(&warnings);
         }
         Command::Frf { model, sweep, plot, speeds, out: dest, json } => {
             if plot {
@@ -704,28 +741,36 @@ fn run(cli: Cli) -> Result<(), String> {
                     FrfFigure::compute(&p, model.scheme, &model.newton(), &speeds, &freqs, &damping, &|| bar.inc(1))
                         .map_err(|e| e.to_string())?;
                 bar.finish_and_clear();
+                let checks = stability::sweep(&p, model.scheme, &model.newton(), &speeds)?;
+                let warnings = stability::static_warnings(&checks, "");
                 let files = dest.write(&fig, "frf", json)?;
                 if json {
                     let peaks: Vec<_> = fig
                         .curves
                         .iter()
-                        .map(|c| {
+                        .zip(&checks)
+                        .map(|(c, check)| {
                             let peak = c.points.iter().max_by(|a, b| a.zz().norm().total_cmp(&b.zz().norm()));
                             serde_json::json!({
                                 "omega_rad_s": c.omega,
                                 "zz_peak_hz": peak.map(|p| p.frequency_hz),
                                 "zz_peak_db": peak.map(|p| db(p.zz().norm())),
+                                "statically_stable": check.is_stable(),
+                                "contact_stiffness": check.stiffness(),
                             })
                         })
                         .collect();
-                    let v = serde_json::json!({ "files": files, "curves": peaks });
+                    let v = serde_json::json!({ "files": files, "curves": peaks, "warnings": warnings });
                     out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
                 }
+                stability::print(&warnings);
                 return Ok(());
             }
             let freqs = sweep.frequencies()?;
             let (ring, st) = model.solve()?;
-            let points = ring.linearise(&st).frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?;
+            let matrices = ring.linearise(&st);
+            let points = matrices.frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?;
+            let warnings = stability::static_warnings(&[Stability::of(&matrices)], "");
             let out: Vec<FrfOut> = points
                 .iter()
                 .map(|p| {
@@ -768,6 +813,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     );
                 }
             }
+            stability::print(&warnings);
         }
         Command::Shape { model, exaggeration, out: dest, json } => {
             if !(exaggeration.is_finite() && exaggeration > 0.0) {
@@ -776,6 +822,11 @@ fn run(cli: Cli) -> Result<(), String> {
             let p = model.checked_params()?;
             let fig =
                 ShapeFigure::compute(&p, model.scheme, &model.newton(), exaggeration).map_err(|e| e.to_string())?;
+            // The stability of the (nonlinear) state drawn; the figure keeps only its displacement.
+            let ring = Ring::new(p, model.scheme).map_err(|e| e.to_string())?;
+            let st = ring.stationary(&NewtonOptions { linear: false, ..model.newton() }).map_err(|e| e.to_string())?;
+            let check = Stability::of(&ring.linearise(&st));
+            let warnings = stability::static_warnings(std::slice::from_ref(&check), "");
             let files = dest.write(&fig, "shape", json)?;
             if json {
                 let v = serde_json::json!({
@@ -783,9 +834,13 @@ fn run(cli: Cli) -> Result<(), String> {
                     "exaggeration": exaggeration,
                     "linear_base_u_m": fig.linear[0],
                     "nonlinear_base_u_m": fig.nonlinear[0],
+                    "statically_stable": check.is_stable(),
+                    "contact_stiffness": check.stiffness(),
+                    "warnings": warnings,
                 });
                 out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
             }
+            stability::print(&warnings);
         }
         Command::Campbell { model, speed, count, base, out: dest, json } => {
             if count == 0 || count > 200 {
@@ -797,15 +852,32 @@ fn run(cli: Cli) -> Result<(), String> {
             let fig = CampbellFigure::compute(&p, model.scheme, &model.newton(), &speeds, count, base, &|| bar.inc(1))
                 .map_err(|e| e.to_string())?;
             bar.finish_and_clear();
+            // The stationary state of each panel (load 0 and the load) at each speed.
+            let mut stable = Vec::new();
+            let mut warnings = Vec::new();
+            for panel in &fig.panels {
+                let params = RingParams { F: panel.load, ..p };
+                let checks = stability::sweep(&params, model.scheme, &model.newton(), &speeds)?;
+                let what = if panel.load == 0.0 {
+                    " of the undeformed ring (load 0)".to_string()
+                } else {
+                    format!(" of the loaded ring (load {} N)", panel.load)
+                };
+                warnings.extend(stability::static_warnings(&checks, &what));
+                stable.push(checks.iter().map(Stability::json).collect::<Vec<_>>());
+            }
             let files = dest.write(&fig, "campbell", json)?;
             if json {
                 let v = serde_json::json!({
                     "files": files,
                     "undeformed": fig.panels[0].points,
                     "loaded": fig.panels[1].points,
+                    "stability": { "undeformed": stable[0], "loaded": stable[1] },
+                    "warnings": warnings,
                 });
                 out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
             }
+            stability::print(&warnings);
         }
         Command::FrfMap { model, freq, loss_factor, alpha_m, beta_k, speed, out: dest, json } => {
             let freqs = freq.frequencies()?;
@@ -818,24 +890,30 @@ fn run(cli: Cli) -> Result<(), String> {
                 FrfMapFigure::compute(&p, model.scheme, &model.newton(), &speeds, &freqs, &damping, &|| bar.inc(1))
                     .map_err(|e| e.to_string())?;
             bar.finish_and_clear();
+            let checks = stability::sweep(&p, model.scheme, &model.newton(), &speeds)?;
+            let warnings = stability::static_warnings(&checks, "");
             let files = dest.write(&fig, "frf-map", json)?;
             if json {
                 let rows: Vec<_> = fig
                     .speeds
                     .iter()
                     .zip(&fig.map)
-                    .map(|(omega, row)| {
+                    .zip(&checks)
+                    .map(|((omega, row), check)| {
                         let peak = row.iter().max_by(|a, b| a.zz().norm().total_cmp(&b.zz().norm()));
                         serde_json::json!({
                             "omega_rad_s": omega,
                             "zz_peak_hz": peak.map(|p| p.frequency_hz),
                             "zz_peak_db": peak.map(|p| db(p.zz().norm())),
+                            "statically_stable": check.is_stable(),
+                            "contact_stiffness": check.stiffness(),
                         })
                     })
                     .collect();
-                let v = serde_json::json!({ "files": files, "speeds": rows });
+                let v = serde_json::json!({ "files": files, "speeds": rows, "warnings": warnings });
                 out!("{}", serde_json::to_string_pretty(&v).map_err(|e| e.to_string())?);
             }
+            stability::print(&warnings);
         }
         Command::Road { road, run, omega, radius } => {
             let steps = run.validate()?;
@@ -857,9 +935,13 @@ fn run(cli: Cli) -> Result<(), String> {
             let speed = ring.params().Omega * ring.params().R;
             let rayleigh = Rayleigh { alpha_m: car.alpha_m, beta_k: car.beta_k };
             let contact = Contact { stiffness: car.k_contact, damping: car.c_contact };
-            let linear = LinearRing::new(ring.linearise(&st), rayleigh)
-                .and_then(|l| l.with_contact(contact))
-                .map_err(|e| e.to_string())?;
+            let matrices = ring.linearise(&st);
+            let check = Stability::of(&matrices);
+            let warnings = stability::static_warnings(std::slice::from_ref(&check), "");
+            // Before the run: an unstable state can make it fail (a growing vibration).
+            stability::print(&warnings);
+            let linear =
+                LinearRing::new(matrices, rayleigh).and_then(|l| l.with_contact(contact)).map_err(|e| e.to_string())?;
             let qc = QuarterCarParams { ms: car.ms, mu: car.mu, ks: car.ks, cs: car.cs, g: car.gravity };
             let sys = Arc::new(RingQuarterCar::new(Arc::new(linear), qc).map_err(|e| e.to_string())?);
             let res =
@@ -892,6 +974,9 @@ fn run(cli: Cli) -> Result<(), String> {
                         damping_ratio: -l.re / l.norm(),
                     })
                     .collect(),
+                statically_stable: check.is_stable(),
+                contact_stiffness: check.stiffness(),
+                warnings,
             };
             if json {
                 out!("{}", serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?);
@@ -937,6 +1022,11 @@ struct CoupledOut {
     airborne_time_s: f64,
     /// The body and wheel-hop modes (lowest first).
     modes: Vec<CoupledMode>,
+    /// The stationary state of the ring: both contact-point stiffnesses > 0.
+    statically_stable: bool,
+    /// Contact-point stiffness of the ring [longitudinal, vertical], N/m (before the road contact).
+    contact_stiffness: Option<[f64; 2]>,
+    warnings: Vec<String>,
 }
 
 fn main() -> ExitCode {
