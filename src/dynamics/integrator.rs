@@ -206,6 +206,8 @@ pub struct Integrator<S: LinearSystem> {
     u_new: Vec<f64>,
     v_new: Vec<f64>,
     a_new: Vec<f64>,
+    /// 1 / the diagonal of M.
+    m_inv: Vec<f64>,
 }
 
 impl<S: LinearSystem> Clone for Integrator<S> {
@@ -229,6 +231,7 @@ impl<S: LinearSystem> Clone for Integrator<S> {
             u_new: self.u_new.clone(),
             v_new: self.v_new.clone(),
             a_new: self.a_new.clone(),
+            m_inv: self.m_inv.clone(),
         }
     }
 }
@@ -276,7 +279,9 @@ impl<S: LinearSystem> Integrator<S> {
             u_new: vec![0.0; n],
             v_new: vec![0.0; n],
             a_new: vec![0.0; n],
+            m_inv: Vec::new(),
         };
+        it.m_inv = it.sys.mass().iter().map(|m| 1.0 / m).collect();
         it.set_motion(&vec![0.0; n], &vec![0.0; n])?;
         Ok(it)
     }
@@ -452,16 +457,19 @@ impl<S: LinearSystem> Integrator<S> {
         }
         // The predictors u~, v~ into u_new, v_new; rhs starts at -alpha_m M a.
         let (cu, cv) = ((1.0 - 2.0 * beta) * half_dt2, (1.0 - gamma) * dt);
-        for i in 0..n {
-            u_new[i] = u[i] + dt * v[i] + cu * a[i];
-            v_new[i] = v[i] + cv * a[i];
-            rhs[i] = 0.0;
-        }
         if impulse {
+            let m_inv = &self.m_inv[..n];
             for i in 0..n {
-                let qi = q[i] / m[i];
-                u_new[i] += 0.5 * dt * qi;
-                v_new[i] += qi;
+                let qi = q[i] * m_inv[i];
+                u_new[i] = u[i] + dt * v[i] + cu * a[i] + 0.5 * dt * qi;
+                v_new[i] = v[i] + cv * a[i] + qi;
+                rhs[i] = 0.0;
+            }
+        } else {
+            for i in 0..n {
+                u_new[i] = u[i] + dt * v[i] + cu * a[i];
+                v_new[i] = v[i] + cv * a[i];
+                rhs[i] = 0.0;
             }
         }
         if alpha_m != 0.0 {
