@@ -190,8 +190,8 @@ def test_fmpy_and_libcosim_agree_on_the_bump(runs):
 @pytest.mark.parametrize("master", MASTERS)
 def test_bump_peaks_agree_with_the_monolithic_reference(runs, master):
     """Peak |hubFz - load| and peak |bodyAcc| within 2 % of the monolithic system at 1e-4 s
-    communication steps.  Measured (reference 5784.5 N, 1.8958 m/s2): Jacobi (fmpy and
-    libcosim) +0.74 % / +0.46 %, Gauss-Seidel (fmpy) +0.36 % / +0.23 %.  2 % is the acceptance
+    communication steps.  Measured (reference 5780.0 N, 1.8954 m/s2): Jacobi (fmpy and
+    libcosim) +0.75 % / +0.47 %, Gauss-Seidel (fmpy) +0.37 % / +0.24 %.  2 % is the acceptance
     limit: loose enough for the first-order coupling error at this step, tight enough to catch
     a road set one step early or late or a wrong coupling sign (both give errors of several %)."""
     hist = runs.master(BUMP_SHORT, H, master)
@@ -214,8 +214,8 @@ def test_the_coupling_error_falls_at_first_order_with_the_step(runs, scheme):
     """Halving the communication step (1e-4 -> 5e-5 s) halves the peak errors: the coupling
     lags by one step (first order).  Each co-simulation is compared with the monolithic run at
     its own step, so the integrator's own (second-order, much smaller) error cancels.  Measured:
-    Jacobi 0.743 % -> 0.362 % (hubFz), 0.464 % -> 0.224 % (bodyAcc), ratio 0.49;
-    Gauss-Seidel 0.361 % -> 0.178 %, 0.228 % -> 0.111 %.  Asserted: ratio in [0.35, 0.65]."""
+    Jacobi 0.753 % -> 0.376 % (hubFz), 0.474 % -> 0.238 % (bodyAcc), ratio 0.50;
+    Gauss-Seidel 0.372 % -> 0.193 %, 0.238 % -> 0.125 %.  Asserted: ratio in [0.35, 0.65]."""
     errors = {}
     for h in (H, H / 2):
         mono, _ = runs.monolithic(BUMP_SHORT, h)
