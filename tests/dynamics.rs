@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use faer::c64;
 use ringtire::dynamics::{
-    Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams, Rayleigh,
+    Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams,
+    Rayleigh,
 };
 use ringtire::ring::frame;
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
@@ -459,27 +460,38 @@ fn vertical_momentum(sys: &LinearRing, v: &[f64]) -> f64 {
         .sum()
 }
 
-/// A wheel-centre jump in a vanishing step is the impulse of the sidewall dampers (betaK times
-/// the springs): the ring's vertical momentum grows by betaK s_zz dz (s_zz = pi R (kR + ktheta)
-/// the hub force per metre with the ring held), whatever the step; the springs' own force acts
-/// over a vanishing time and adds nothing.
+/// An input jump in a vanishing step is the impulse of the dampers it drives. A wheel-centre
+/// jump dz: the sidewall dampers (betaK times the springs) give the ring the vertical momentum
+/// betaK s_zz dz (s_zz = pi R (kR + ktheta), the hub force per metre with the ring held). A road
+/// jump dr under a closed contact: the contact damper gives it cContact dr. The springs' own
+/// forces act over a vanishing time and add nothing.
 #[test]
-fn a_hub_jump_in_a_vanishing_step_is_the_damper_impulse() {
+fn an_input_jump_in_a_vanishing_step_is_the_damper_impulse() {
     let sys = system(RingParams::paper_load_case(), LIGHT);
-    let dz = 1e-6;
-    let expected = LIGHT.beta_k * sys.s_hub_zz() * dz;
-    for h in TINY_STEPS {
-        let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
-        for _ in 0..50 {
-            it.advance(1e-4, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+    let contact = Contact { stiffness: 2e6, damping: 50.0 };
+    let on_road = Arc::new(LinearRing::clone(&sys).with_contact(contact).unwrap());
+    let (dz, dr) = (1e-6, 1e-6);
+    let cases = [
+        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..zero() }, LIGHT.beta_k * sys.s_hub_zz() * dz),
+        ("roadZ", on_road, Inputs { road_z: dr, ..zero() }, contact.damping * dr),
+    ];
+    for (name, sys, jump, expected) in cases {
+        for h in TINY_STEPS {
+            let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+            for _ in 0..50 {
+                it.advance(1e-4, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+            }
+            let p0 = vertical_momentum(&sys, &it.state().v);
+            it.advance(h, &Inputs { base_fz: 100.0, ..jump }).unwrap();
+            let dp = vertical_momentum(&sys, &it.state().v) - p0;
+            println!(
+                "{name} jump of 1 um in {h:e} s: momentum change {dp:.6e} N s, expected {expected:.6e} N s ({:+.1e})",
+                dp / expected - 1.0
+            );
+            // The other forces on the ring (the 100 N base force and the spring and damper
+            // forces of its vibration, below 1 kN in all) act for h: their impulse is < h * 1 kN.
+            assert!((dp - expected).abs() < 1e-10 * expected + h * 1e3, "{name}, {h:e} s: {dp:e} vs {expected:e}");
         }
-        let p0 = vertical_momentum(&sys, &it.state().v);
-        it.advance(h, &Inputs { base_fz: 100.0, hub_z: dz, ..zero() }).unwrap();
-        let dp = vertical_momentum(&sys, &it.state().v) - p0;
-        println!("hub jump of 1 um in {h:e} s: momentum change {dp:.6e} N s, betaK s_zz dz = {expected:.6e} N s");
-        // The other forces on the ring (the 100 N base force and the spring and damper forces of
-        // its vibration, below 1 kN in all) act for h: their impulse is below h * 1 kN.
-        assert!((dp - expected).abs() < 1e-10 * expected + h * 1e3, "{h:e} s: {dp:e} vs {expected:e}");
     }
 }
 
