@@ -84,6 +84,17 @@ fn bench(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("integrator (block LU)", nodes), &nodes, |b, _| {
             b.iter(|| it.advance(DT, &inputs).unwrap())
         });
+        // As in co-simulation with a suspension: the wheel centre moves every step (its
+        // sidewall dampers receive an impulse each step).
+        let mut moving = it.clone();
+        let mut k = 0u64;
+        group.bench_with_input(BenchmarkId::new("integrator, moving wheel centre", nodes), &nodes, |b, _| {
+            b.iter(|| {
+                k += 1;
+                let hub_z = 1e-5 * (1e-2 * k as f64).sin();
+                moving.advance(DT, &Inputs { hub_z, ..inputs }).unwrap()
+            })
+        });
         let (a, b, c) = it.effective_weights(DT);
         let keff = sys.effective_matrix(0, a, b, c);
         let mut sparse = SparseLu::new(&keff).unwrap();

@@ -187,11 +187,18 @@ impl LinearSystem for RingQuarterCar {
     }
 
     /// The contact damper's far end moved with the road (the wheel centre is an unknown here).
-    fn impulse_add(&self, mode: u8, s: f64, delta: &Inputs, y: &mut [f64]) {
+    fn velocity_impulse(&self, mode: u8, delta: &Inputs, dv: &mut [f64]) -> bool {
+        let p = self.contact().input_impulse(mode, delta.road_z);
+        if p == 0.0 {
+            return false;
+        }
+        // An upward impulse at the base node (radially inward: base_unit[1] per N s).
         let up = self.ring.base_unit[1];
-        let p = s * self.rh * self.contact().input_impulse(mode, delta.road_z);
-        y[0] += p * up[0];
-        y[1] += p * up[1];
+        dv.fill(0.0);
+        for k in 0..2 {
+            dv[k] = self.rh * p * up[k] / self.mass[k];
+        }
+        true
     }
 
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {

@@ -206,8 +206,6 @@ pub struct Integrator<S: LinearSystem> {
     u_new: Vec<f64>,
     v_new: Vec<f64>,
     a_new: Vec<f64>,
-    /// 1 / the diagonal of M.
-    m_inv: Vec<f64>,
 }
 
 impl<S: LinearSystem> Clone for Integrator<S> {
@@ -231,7 +229,6 @@ impl<S: LinearSystem> Clone for Integrator<S> {
             u_new: self.u_new.clone(),
             v_new: self.v_new.clone(),
             a_new: self.a_new.clone(),
-            m_inv: self.m_inv.clone(),
         }
     }
 }
@@ -279,9 +276,7 @@ impl<S: LinearSystem> Integrator<S> {
             u_new: vec![0.0; n],
             v_new: vec![0.0; n],
             a_new: vec![0.0; n],
-            m_inv: Vec::new(),
         };
-        it.m_inv = it.sys.mass().iter().map(|m| 1.0 / m).collect();
         it.set_motion(&vec![0.0; n], &vec![0.0; n])?;
         Ok(it)
     }
@@ -449,20 +444,13 @@ impl<S: LinearSystem> Integrator<S> {
         let (rhs, q) = (&mut self.rhs[..n], &mut self.tmp[..n]);
         let (u_new, v_new) = (&mut self.u_new[..n], &mut self.v_new[..n]);
         // q = M^-1 p, p the impulse of the rate forces (none while the inputs hold still).
-        let delta = Inputs::delta(&s.inputs, next);
-        let impulse = delta.to_array().iter().any(|&d| d != 0.0);
-        if impulse {
-            q.fill(0.0);
-            sys.impulse_add(mode, 1.0, &delta, q);
-        }
+        let impulse = sys.velocity_impulse(mode, &Inputs::delta(&s.inputs, next), q);
         // The predictors u~, v~ into u_new, v_new; rhs starts at -alpha_m M a.
         let (cu, cv) = ((1.0 - 2.0 * beta) * half_dt2, (1.0 - gamma) * dt);
         if impulse {
-            let m_inv = &self.m_inv[..n];
             for i in 0..n {
-                let qi = q[i] * m_inv[i];
-                u_new[i] = u[i] + dt * v[i] + cu * a[i] + 0.5 * dt * qi;
-                v_new[i] = v[i] + cv * a[i] + qi;
+                u_new[i] = u[i] + dt * v[i] + cu * a[i] + 0.5 * dt * q[i];
+                v_new[i] = v[i] + cv * a[i] + q[i];
                 rhs[i] = 0.0;
             }
         } else {

@@ -137,12 +137,15 @@ pub trait LinearSystem: Send + Sync + 'static {
     /// y += s f for the input values in configuration `mode`: the forces that depend on the
     /// values (and constant ones), not on the input rates.
     fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]);
-    /// y += s B delta: the impulse (N s, or per unit length) of the forces proportional to the
+    /// The velocity jump M^-1 B delta given by the impulse of the forces proportional to the
     /// input rates, B d(inputs)/dt (dampers driven by a moving wheel centre or road), over an
     /// interval in which the inputs change by `delta` at a constant rate, in configuration
-    /// `mode`. The integrator applies it as exactly that impulse, whatever the interval's
-    /// length, so that no division by the step size is needed.
-    fn impulse_add(&self, _mode: u8, _s: f64, _delta: &Inputs, _y: &mut [f64]) {}
+    /// `mode`: written into `dv` (every entry) with `true` returned, or `false` with `dv`
+    /// untouched when there is none. The integrator applies exactly that impulse, whatever the
+    /// interval's length, so that no division by the step size is needed.
+    fn velocity_impulse(&self, _mode: u8, _delta: &Inputs, _dv: &mut [f64]) -> bool {
+        false
+    }
     /// A factorisation of a M + b C + c K in configuration `mode`.
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>>;
     /// The configuration at rest in the reference state with these inputs.

@@ -144,12 +144,16 @@ pub struct LinearRing {
     pub(crate) m_diag: Vec<f64>,
     pub(crate) c_blocks: BlockCyclicMat,
     pub(crate) k_blocks: BlockCyclicMat,
-    /// The gyroscopic C alone (planar blocks): C + alphaM M + betaK K = c_damped.
-    gyro: PlanarBlockCyclicMat,
+    /// The gyroscopic C plus the mass-proportional damping alphaM M (planar blocks):
+    /// gyro_damped + betaK K = c_damped.
+    gyro_damped: PlanarBlockCyclicMat,
     /// Force per unit length per newton of base force (x, z): non-zero at node 0 only.
     pub(crate) base_unit: [[f64; 2]; 2],
     /// Force per unit length per metre of wheel-centre displacement (x, z).
     pub(crate) hub_unit: [Vec<f64>; 2],
+    /// hub_unit divided by the mass per unit length: the velocity jump per metre of a sidewall
+    /// damper impulse per unit betaK.
+    hub_unit_per_mass: [Vec<f64>; 2],
     /// Rows of the hub force map q -> force (x, z), N per unit q.
     pub(crate) g: [Vec<f64>; 2],
     /// The ring's rigid translation by 1 m in x and in z, as fields (d . u_R, d . u_theta, 0).
@@ -181,6 +185,7 @@ impl LinearRing {
         let bz = ring.base_force_vector(0.0, 1.0);
         let base_unit = [[bx[0], bx[1]], [bz[0], bz[1]]];
         let hub_unit = [ring.hub_displacement_force(1.0, 0.0), ring.hub_displacement_force(0.0, 1.0)];
+        let hub_unit_per_mass = hub_unit.clone().map(|h| h.iter().zip(&m_diag).map(|(f, m)| f / m).collect());
         let g = ring.hub_force_rows();
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         // The hub force of the spring ends moved by d (ring at rest) is
@@ -201,8 +206,9 @@ impl LinearRing {
         let hub_static = ring.hub_force(&matrices.q_stationary);
         let c_blocks = BlockCyclicMat::from_csc(&layout, &c_damped);
         let k_blocks = BlockCyclicMat::from_csc(&layout, &matrices.K);
-        let gyro =
-            PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &matrices.C)).ok_or_else(|| {
+        let gyro_damped = CscMat::linear_combination(&[(1.0, &matrices.C), (rayleigh.alpha_m, &matrices.M)]);
+        let gyro_damped = PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &gyro_damped))
+            .ok_or_else(|| {
                 Error::Linalg("the gyroscopic matrix couples displacements and rotations (75)-(76)".into())
             })?;
         let r_dtheta = ring.params().R * ring.params().dtheta();
@@ -216,8 +222,9 @@ impl LinearRing {
             m_diag,
             c_blocks,
             k_blocks,
-            gyro,
+            gyro_damped,
             base_unit,
+            hub_unit_per_mass,
             hub_unit,
             g,
             translation,
@@ -283,17 +290,11 @@ impl LinearSystem for LinearRing {
         y[0] += s * kc * x[0];
     }
 
-    /// (C + alphaM M + betaK K) v + K u as K (u + betaK v) + C v + alphaM M v: one dense block
-    /// product and the gyroscopic one (five entries per block) instead of two dense products.
+    /// (C + alphaM M + betaK K) v + K u as K (u + betaK v) + (C + alphaM M) v: one dense block
+    /// product and one of planar blocks (five entries per block) instead of two dense products.
     fn internal_force_add(&self, mode: u8, s: f64, u: &[f64], v: &[f64], y: &mut [f64]) {
-        let Rayleigh { alpha_m, beta_k } = self.rayleigh;
-        self.k_blocks.mul_add_vec_sum(s, u, beta_k, v, y);
-        self.gyro.mul_add_vec(s, v, y);
-        if alpha_m != 0.0 {
-            for ((yi, m), vi) in y.iter_mut().zip(&self.m_diag).zip(v) {
-                *yi += s * alpha_m * m * vi;
-            }
-        }
+        self.k_blocks.mul_add_vec_sum(s, u, self.rayleigh.beta_k, v, y);
+        self.gyro_damped.mul_add_vec(s, v, y);
         let (kc, cc) = self.contact_terms(mode);
         y[0] += s * (kc * u[0] + cc * v[0]);
     }
@@ -313,14 +314,22 @@ impl LinearSystem for LinearRing {
 
     /// With betaK, the sidewall dampers' far ends moved with the wheel centre; with a road
     /// contact (closed), the contact damper's far end moved with the road.
-    fn impulse_add(&self, mode: u8, s: f64, delta: &Inputs, y: &mut [f64]) {
+    fn velocity_impulse(&self, mode: u8, delta: &Inputs, dv: &mut [f64]) -> bool {
         let bk = self.rayleigh.beta_k;
-        if bk != 0.0 {
-            self.hub_add(s * bk * delta.hub_x, s * bk * delta.hub_z, y);
+        let (dx, dz) = (bk * delta.hub_x, bk * delta.hub_z);
+        let road = self.contact.map_or(0.0, |c| c.input_impulse(mode, delta.road_z));
+        if dx == 0.0 && dz == 0.0 && road == 0.0 {
+            return false;
         }
-        if let Some(c) = self.contact {
-            self.base_up_add(s * c.input_impulse(mode, delta.road_z), y);
+        let (hx, hz) = (&self.hub_unit_per_mass[0][..dv.len()], &self.hub_unit_per_mass[1][..dv.len()]);
+        for i in 0..dv.len() {
+            dv[i] = dx * hx[i] + dz * hz[i];
         }
+        // The road's impulse is upward at the base node: radially inward, base_unit[1] per N s.
+        let up = self.base_unit[1];
+        dv[0] += road * up[0] / self.m_diag[0];
+        dv[1] += road * up[1] / self.m_diag[1];
+        true
     }
 
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
