@@ -326,8 +326,7 @@ impl<S: LinearSystem> Integrator<S> {
         s.v.copy_from_slice(v);
         self.tmp.iter_mut().for_each(|x| *x = 0.0);
         self.sys.forcing_add(s.mode, 1.0, &s.inputs, &mut self.tmp);
-        self.sys.damping_mul_add(s.mode, -1.0, v, &mut self.tmp);
-        self.sys.stiffness_mul_add(s.mode, -1.0, u, &mut self.tmp);
+        self.sys.internal_force_add(s.mode, -1.0, u, v, &mut self.tmp);
         for ((a, t), m) in s.a.iter_mut().zip(&self.tmp).zip(self.sys.mass()) {
             *a = t / m;
         }
