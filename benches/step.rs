@@ -7,7 +7,7 @@ use std::time::Instant;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::linalg::solvers::SolveCore;
 use faer::{Conj, MatMut};
-use ringtire::dynamics::{Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{Extrapolation, InputSamples, Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
 use ringtire::sparse::{CscMat, SparseLu};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
@@ -95,6 +95,27 @@ fn bench(c: &mut Criterion) {
                 moving.advance(DT, &Inputs { hub_z, ..inputs }).unwrap()
             })
         });
+        // The same, as the FMU does it (FMI timing): the value at the step's start, continued
+        // by the quadratic extrapolation, so that each step starts with the jump from the
+        // extrapolated value to the set one (an impulse of the sidewall dampers and a change
+        // of the acceleration), then follows the parabola.
+        let mut fmi = it.clone();
+        let mut samples = InputSamples::default();
+        let mut k2 = 0u64;
+        group.bench_with_input(
+            BenchmarkId::new("integrator, moving wheel centre, FMI timing", nodes),
+            &nodes,
+            |b, _| {
+                b.iter(|| {
+                    k2 += 1;
+                    let t = k2 as f64 * DT;
+                    let value = Inputs { hub_z: 1e-5 * (1e-2 * k2 as f64).sin(), ..inputs };
+                    let path = samples.path(t, &value, &[None; 6], &[None; 6], DT, Extrapolation::Quadratic);
+                    fmi.advance_along(DT, &path).unwrap();
+                    samples.record(t, &value, &[None; 6]);
+                })
+            },
+        );
         let (a, b, c) = it.effective_weights(DT);
         let keff = sys.effective_matrix(0, a, b, c);
         let mut sparse = SparseLu::new(&keff).unwrap();

@@ -8,7 +8,7 @@ wheel-hop modes estimated from the free response after the bump next to the eige
 writes the time histories to target/cosim/bump.csv.
 
 Run with ./scripts/cosim (which builds the FMUs, the CLI and the Python environment first), or
-    .venv/bin/python examples/cosim_bump.py [--height 0.01] [--step 1e-4] [--scheme gauss-seidel]
+    .venv/bin/python examples/cosim_bump.py [--height 0.01] [--step 1e-4] [--scheme gauss-seidel] [--derivatives]
 """
 
 import argparse
@@ -28,6 +28,8 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=3.0, help="simulated time, s (3)")
     ap.add_argument("--step", type=float, default=1e-4, help="communication step, s (1e-4)")
     ap.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi")
+    ap.add_argument("--derivatives", action="store_true",
+                    help="also set the input derivatives (road secant, partners' output derivatives)")
     ap.add_argument("--csv", type=Path, default=ROOT / "target" / "cosim" / "bump.csv")
     args = ap.parse_args()
 
@@ -37,14 +39,14 @@ def main() -> int:
         tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
     )
     try:
-        run = rc.run_scenario(sc, args.step, scheme=args.scheme)
+        run = rc.run_scenario(sc, args.step, scheme=args.scheme, derivatives=args.derivatives)
     except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     road, hist, ref, summary, wall = run.road, run.cosim, run.reference, run.summary, run.wall_s
 
     v = 100.0 * 0.285
-    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}), h = {args.step:g} s, "
+    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}{', derivatives' if args.derivatives else ''}), h = {args.step:g} s, "
           f"{sc.steps(args.step)} steps in {wall:.2f} s")
     print(f"road: {args.height * 1e3:g} mm x {args.length:g} m bump at 1 m, speed {v:.1f} m/s "
           f"(on the bump {1.0 / v * 1e3:.1f}-{(1.0 + args.length) / v * 1e3:.1f} ms)")

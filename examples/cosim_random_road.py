@@ -34,6 +34,8 @@ def main() -> int:
     ap.add_argument("--duration", type=float, default=2.0, help="simulated time, s (2)")
     ap.add_argument("--step", type=float, default=1e-4, help="communication step, s (1e-4)")
     ap.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi")
+    ap.add_argument("--derivatives", action="store_true",
+                    help="also set the input derivatives (road secant, partners' output derivatives)")
     ap.add_argument("--csv", type=Path, default=ROOT / "target" / "cosim" / "random_road.csv")
     args = ap.parse_args()
 
@@ -43,14 +45,14 @@ def main() -> int:
         tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
     )
     try:
-        run = rc.run_scenario(sc, args.step, scheme=args.scheme)
+        run = rc.run_scenario(sc, args.step, scheme=args.scheme, derivatives=args.derivatives)
     except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     road, hist, ref, wall = run.road, run.cosim, run.reference, run.wall_s
 
     v = 100.0 * 0.285
-    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}), h = {args.step:g} s, "
+    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}{', derivatives' if args.derivatives else ''}), h = {args.step:g} s, "
           f"{sc.steps(args.step)} steps in {wall:.2f} s")
     print(f"road: ISO 8608 class {sc.road.road_class}, seed {sc.road.seed}, {v * args.duration:.0f} m at "
           f"{v:.1f} m/s; height RMS {rms(road) * 1e3:.2f} mm, range {road.min() * 1e3:+.2f} .. "

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{757d742f-0356-89bb-350f-74ebf372ea66}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="RingTire" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{abf14a52-e564-d768-112c-918e4f7c57f3}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="RingTire" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
@@ -181,105 +181,109 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index="24" -->
+    <ScalarVariable name="inputExtrapolation" valueReference="55" description="How an input set without derivatives is continued over a step from its value at the step&apos;s start (the value set before fmi2DoStep(t, h) is the input at t): 1 held (no overshoot; sample-and-hold delay h/2, phase lag omega h/2), 2 linear through the last two values, 3 quadratic through the last three (phase-accurate; a step in the input overshoots by 200 % over the next step). Each extrapolates over at most the shortest of the last intervals. Derivatives set with fmi2SetRealInputDerivatives take precedence" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="3"/>
+    </ScalarVariable>
+    <!-- index="25" -->
     <ScalarVariable name="nonlinear" valueReference="60" description="Geometrically nonlinear stationary state (false: linear about the undeformed ring)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index="25" -->
+    <!-- index="26" -->
     <ScalarVariable name="baseFx" valueReference="20" description="Dynamic contact force at the base, x (forward)" causality="input" variability="continuous">
       <Real declaredType="Force" start="0.0"/>
     </ScalarVariable>
-    <!-- index="26" -->
+    <!-- index="27" -->
     <ScalarVariable name="baseFz" valueReference="21" description="Dynamic contact force at the base, z (up)" causality="input" variability="continuous">
       <Real declaredType="Force" start="0.0"/>
     </ScalarVariable>
-    <!-- index="27" -->
+    <!-- index="28" -->
     <ScalarVariable name="hubX" valueReference="22" description="Wheel-centre displacement from its stationary position, x (forward)" causality="input" variability="continuous">
       <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
-    <!-- index="28" -->
+    <!-- index="29" -->
     <ScalarVariable name="hubZ" valueReference="23" description="Wheel-centre displacement from its stationary position, z (up)" causality="input" variability="continuous">
       <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
-    <!-- index="29" -->
+    <!-- index="30" -->
     <ScalarVariable name="roadZ" valueReference="24" description="Road height under the contact point relative to its stationary level (contact = 2)" causality="input" variability="continuous">
       <Real declaredType="Length" start="0.0"/>
     </ScalarVariable>
-    <!-- index="30" -->
+    <!-- index="31" -->
     <ScalarVariable name="hubFx" valueReference="30" description="Total force of the ring on the wheel centre, x (forward)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Force"/>
     </ScalarVariable>
-    <!-- index="31" -->
+    <!-- index="32" -->
     <ScalarVariable name="hubFz" valueReference="31" description="Total force of the ring on the wheel centre, z (up); equals load at rest" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Force"/>
     </ScalarVariable>
-    <!-- index="32" -->
+    <!-- index="33" -->
     <ScalarVariable name="baseU" valueReference="32" description="Total radial displacement of the base node (positive outwards, i.e. down)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="33" -->
+    <!-- index="34" -->
     <ScalarVariable name="baseW" valueReference="33" description="Total tangential displacement of the base node (positive along the material flow, i.e. backwards)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="34" -->
+    <!-- index="35" -->
     <ScalarVariable name="energy" valueReference="34" description="Mechanical energy of the vibration about the stationary state" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Energy"/>
     </ScalarVariable>
-    <!-- index="35" -->
+    <!-- index="36" -->
     <ScalarVariable name="contactForce" valueReference="35" description="Vertical contact force on the base: road contact force (&gt;= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Force"/>
     </ScalarVariable>
-    <!-- index="36" -->
+    <!-- index="37" -->
     <ScalarVariable name="staticBaseU" valueReference="40" description="Stationary radial displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="37" -->
+    <!-- index="38" -->
     <ScalarVariable name="staticBaseW" valueReference="41" description="Stationary tangential displacement of the base node" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="38" -->
+    <!-- index="39" -->
     <ScalarVariable name="staticHubFz" valueReference="42" description="Stationary vertical wheel-centre force (equals load for the staggered scheme)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Force"/>
     </ScalarVariable>
-    <!-- index="39" -->
+    <!-- index="40" -->
     <ScalarVariable name="verticalStiffness" valueReference="43" description="Static vertical stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Stiffness"/>
     </ScalarVariable>
-    <!-- index="40" -->
+    <!-- index="41" -->
     <ScalarVariable name="longitudinalStiffness" valueReference="44" description="Static longitudinal stiffness at the contact point of the loaded, rotating tyre" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Stiffness"/>
     </ScalarVariable>
-    <!-- index="41" -->
+    <!-- index="42" -->
     <ScalarVariable name="newtonResidual" valueReference="45" description="Final residual of the stationary solve, relative to the applied force scale" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Ratio"/>
     </ScalarVariable>
-    <!-- index="42" -->
+    <!-- index="43" -->
     <ScalarVariable name="newtonIterations" valueReference="53" description="Newton iterations of the stationary solve" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="30" dependencies=""/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
+      <Unknown index="31" dependencies="28 29"/>
+      <Unknown index="32" dependencies="28 29"/>
       <Unknown index="33" dependencies=""/>
       <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
+      <Unknown index="35" dependencies="28 29"/>
+      <Unknown index="36" dependencies="27 30"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="30" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24 27 28"/>
-      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24 27 28"/>
-      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies="11 18 19 26 29"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 24"/>
+      <Unknown index="31" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25 28 29"/>
+      <Unknown index="32" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25 28 29"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies="11 18 19 27 30"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 21 22 25"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -24,17 +24,21 @@ suspension spring and damper.  This module provides
 
 * :func:`matrix_pencil` / :func:`estimate_mode`: modal parameters from a free response.
 
-INPUT TIMING.  Both FMUs take the value of an input set before ``fmi2DoStep(t, h)`` as the value
-at the *end* of the step, t + h, and interpolate linearly from the previous value during the step
-(no output depends directly on an input, so the coupling loop has no algebraic part).  A known
-signal s(t) such as the road is therefore set to s(t + h) before ``doStep(t, h)``: road sample
-k + 1 before the step from t_k.  The coupling signals are only known at t_k (Jacobi) and so lag
-one step behind, which makes the co-simulation first order in h; Gauss-Seidel (car first) gives
-the tyre the exact car.hubZ(t + h) and halves the error.
+INPUT TIMING.  Both FMUs follow FMI 2.0: the value of an input set before ``fmi2DoStep(t, h)``
+is the input at t, and over the step each FMU continues it by the derivatives set with
+``fmi2SetRealInputDerivatives`` (both FMUs have ``canInterpolateInputs``) or, without them, by its
+``inputExtrapolation`` parameter (default: held).  A known signal s(t) such as the road is set to
+s(t_k) before ``doStep(t_k, h)``, with its secant (s(t_k+1) - s(t_k)) / h as derivative if the
+master wants the FMU to follow it linearly.  RingTire's hub force depends on hubZ at once (the
+sidewall springs; declared in ModelStructure), so the masters here set the tyre's hubZ first and
+read its hubFz after that.  The coupling signals of a Jacobi master are known at t_k only, which
+makes the co-simulation first order in h; Gauss-Seidel (car first) gives the tyre the car's
+wheel over the whole step (as the derivative) and roughly halves the error.
 
-The monolithic reference uses the same input convention and integrator, so with communication
-step h <= maxStep (1e-4 s, one internal step per communication step) the difference between the
-co-simulation and ``ringtire coupled --dt h`` is the coupling error alone.
+The monolithic reference integrates both with the road interpolated linearly between its
+samples, so with communication step h <= maxStep (1e-4 s, one internal step per communication
+step) the difference between the co-simulation and ``ringtire coupled --dt h`` is the coupling
+error (and, without derivatives, the held road).
 
 Run the examples with ``./scripts/cosim``; the tests are ``tests/python/test_cosim.py``.
 """
@@ -76,6 +80,9 @@ TYRE_FLAGS = {
     "pressure": "--pressure", "Omega": "--omega", "load": "--load", "nodes": "--nodes",
     "alphaM": "--alpha-m", "betaK": "--beta-k", "kContact": "--k-contact", "cContact": "--c-contact",
 }
+#: FMU parameters of the co-simulation interface only (how an input is continued between
+#: communication points): the monolithic reference has no communication steps.
+INTERFACE_ONLY = frozenset({"inputExtrapolation"})
 CAR_FLAGS = {"ms": "--ms", "mu": "--mu", "ks": "--ks", "cs": "--cs", "g": "--gravity"}
 #: Defaults of the quarter car (its model description's start values), for the static load.
 CAR_DEFAULTS = {"ms": 210.0, "mu": 40.0, "g": 9.81}
@@ -192,7 +199,7 @@ class Scenario:
         """Flags of ``ringtire coupled`` for the tyre and car parameters of this scenario."""
         args: List[str] = []
         for name, value in self.tyre_parameters().items():
-            if name == "contact":
+            if name == "contact" or name in INTERFACE_ONLY:
                 continue
             if name == "scheme":
                 args += ["--scheme", {1: "staggered", 2: "collocated"}[int(value)]]
@@ -205,6 +212,8 @@ class Scenario:
             else:
                 raise ValueError(f"tyre parameter {name!r} has no counterpart in `ringtire coupled`")
         for name, value in self.car.items():
+            if name in INTERFACE_ONLY:
+                continue
             if name not in CAR_FLAGS:
                 raise ValueError(f"car parameter {name!r} has no counterpart in `ringtire coupled`")
             args.append(f"{CAR_FLAGS[name]}={float(value)!r}")
@@ -227,7 +236,7 @@ class Scenario:
 class History:
     """Time histories at the communication points t_k = k h, k = 0 .. n (SI units).
 
-    ``roadZ`` is the road height at t_k (the value the tyre reached at the end of step k - 1),
+    ``roadZ`` is the road height at t_k (the value set on the tyre at t_k),
     ``hubFz`` the tyre's force on the wheel centre (= load at rest), ``hubZ`` and ``bodyZ`` the
     displacements from static equilibrium (up), ``bodyAcc`` the body acceleration and
     ``contactForce`` the road contact force (>= 0, zero while airborne).
@@ -538,30 +547,42 @@ def run_fmpy(
     step: float = 1e-4,
     scheme: str = "jacobi",
     road: Optional[np.ndarray] = None,
+    derivatives: bool = False,
+    feedthrough: bool = True,
     ringtire_fmu: Path = RINGTIRE_FMU,
     quartercar_fmu: Path = QUARTERCAR_FMU,
 ) -> History:
     """Co-simulates the tyre and the quarter car with fmpy ``FMU2Slave`` instances.
 
     ``step`` is the (constant) communication step; ``road`` the road heights at t_k = k step,
-    k = 0 .. n (default: :func:`road_samples`).  Each step from t_k = k step (computed as
-    k * step, never accumulated, and always passed the same ``step``):
+    k = 0 .. n (default: :func:`road_samples`).  Standard FMI timing (INPUT TIMING, module
+    docstring): every value set before ``doStep(t_k, h)`` is the input at t_k.  Each step from
+    t_k = k step (computed as k * step, never accumulated, and always passed the same
+    ``step``) first brings the communication point up to date, in the order of the
+    dependencies the FMUs declare (car.hubZ has none, tyre.hubFz depends on tyre.hubZ at once)::
 
-    ``scheme="jacobi"`` (both FMUs step in parallel from the outputs at t_k)::
+        tyre.roadZ <- road[k]; tyre.hubZ <- car.hubZ(t_k)
+        car.hubFz <- tyre.hubFz(t_k)                  (read after the set: feedthrough)
+        record t_k
 
-        read tyre.hubFz(t_k), car.hubZ(t_k)
-        tyre.roadZ <- road[k+1]; tyre.hubZ <- car.hubZ(t_k); car.hubFz <- tyre.hubFz(t_k)
-        tyre.doStep(t_k, h); car.doStep(t_k, h)
+    then ``scheme="jacobi"`` steps both FMUs from t_k; ``scheme="gauss-seidel"`` steps the car
+    first and gives the tyre the car's wheel over the step as its derivative,
+    tyre.hubZ' <- (car.hubZ(t_k+1) - car.hubZ(t_k)) / h, the secant the tyre then follows
+    exactly, before stepping the tyre.
 
-    ``scheme="gauss-seidel"`` (car first; the tyre gets the car's hubZ at the end of the step)::
+    ``derivatives=True`` also sets the first derivatives the FMUs can interpolate with, before
+    the outputs that depend on them are read: the road's secant (road[k+1] - road[k]) / h (the
+    road is known ahead) and the coupling signals' derivatives from the partners' output
+    derivatives (tyre.hubZ' <- car.hubZ', then car.hubFz' <- tyre.hubFz'); Gauss-Seidel then
+    gives the tyre, before its step, the parabola with the car's wheel velocity at both ends
+    (hubZ' and hubZ'' = (car.hubZ'(t_k+1) - car.hubZ'(t_k)) / h), which ends at the car's new
+    wheel position.  Without it the FMUs continue each input by their ``inputExtrapolation``
+    (Gauss-Seidel still gives the tyre the secant to the car's new wheel position).
 
-        car.hubFz <- tyre.hubFz(t_k); car.doStep(t_k, h); read car.hubZ(t_k+1)
-        tyre.roadZ <- road[k+1]; tyre.hubZ <- car.hubZ(t_k+1); tyre.doStep(t_k, h)
-
-    Both FMUs take an input as its value at the end of the step (INPUT TIMING, module
-    docstring), so Jacobi uses the coupling signals one step late (first order in h) and
-    Gauss-Seidel only the tyre force.  This is the same exchange as libcosim's fixed-step
-    algorithm (:func:`run_libcosim`) for ``jacobi``.
+    ``feedthrough=False`` passes (and records) tyre.hubFz and contactForce as read right after
+    the tyre's step, before the new hubZ and road are set, as libcosim's fixed-step algorithm
+    does (:func:`run_libcosim`; with ``jacobi`` the two agree to round-off): the car then
+    receives the tyre force computed with the wheel position of the previous point.
     """
     if scheme not in ("jacobi", "gauss-seidel"):
         raise ValueError(f"unknown scheme {scheme!r} (jacobi or gauss-seidel)")
@@ -577,30 +598,51 @@ def run_fmpy(
         car.initialize(scenario.car_parameters())
         t_out = tyre.vrs(["hubFz", "contactForce"])
         c_out = car.vrs(["hubZ", "bodyZ", "bodyAcc"])
-        t_in = tyre.vrs(["roadZ", "hubZ"])
-        c_in = car.vrs(["hubFz"])
+        (t_road, t_hub), (c_fz,) = tyre.vrs(["roadZ", "hubZ"]), car.vrs(["hubFz"])
+        (c_hub,) = car.vrs(["hubZ"])
+        (t_fz,) = tyre.vrs(["hubFz"])
         ts, cs = tyre.slave, car.slave
         k = 0
         try:
-            fz, cf = ts.getReal(t_out)
             zu, zs, acc = cs.getReal(c_out)
-            for k in range(n):
-                out[k, 2:] = fz, zu, zs, acc, cf
+            fz, cf = ts.getReal(t_out)
+            for k in range(n + 1):
                 t = out[k, 0]
+                ts.setReal([t_road, t_hub], [road[k], zu])
+                if derivatives:
+                    # Before reading the tyre: its force depends on the wheel's rate too (the
+                    # sidewall dampers), so it gets the car's wheel velocity and the road's
+                    # secant first (at the last point the secant of the last step).
+                    dzu = cs.getRealOutputDerivatives([c_hub], [1])[0]
+                    droad = (road[k + 1] - road[k]) / step if k < n else (road[n] - road[n - 1]) / step
+                    ts.setRealInputDerivatives([t_road, t_hub], [1, 1], [droad, dzu])
+                if feedthrough:
+                    fz, cf = ts.getReal(t_out)
+                out[k, 2:] = fz, zu, zs, acc, cf
+                if k == n:
+                    break
+                cs.setReal([c_fz], [fz])
+                if derivatives:
+                    dfz = ts.getRealOutputDerivatives([t_fz], [1])[0]
+                    cs.setRealInputDerivatives([c_fz], [1], [dfz])
                 if scheme == "jacobi":
-                    ts.setReal(t_in, [road[k + 1], zu])
-                    cs.setReal(c_in, [fz])
                     ts.doStep(t, step)
                     cs.doStep(t, step)
                     zu, zs, acc = cs.getReal(c_out)
                 else:
-                    cs.setReal(c_in, [fz])
                     cs.doStep(t, step)
-                    zu, zs, acc = cs.getReal(c_out)
-                    ts.setReal(t_in, [road[k + 1], zu])
+                    zu_next, zs, acc = cs.getReal(c_out)
+                    if derivatives:
+                        # The parabola with the car's wheel velocity at both ends, which ends at
+                        # its new position (the trapezoidal rule moves it by h (v_k + v_k+1) / 2).
+                        dzu_next = cs.getRealOutputDerivatives([c_hub], [1])[0]
+                        ts.setRealInputDerivatives([t_hub, t_hub], [1, 2], [dzu, (dzu_next - dzu) / step])
+                    else:
+                        ts.setRealInputDerivatives([t_hub], [1], [(zu_next - zu) / step])
                     ts.doStep(t, step)
-                fz, cf = ts.getReal(t_out)
-            out[n, 2:] = fz, zu, zs, acc, cf
+                    zu = zu_next
+                if not feedthrough:
+                    fz, cf = ts.getReal(t_out)
         except Exception as exc:
             msgs = "\n".join(tyre.messages[-5:] + car.messages[-5:])
             raise CosimError(f"fmpy co-simulation failed in step {k} (t = {k * step:g} s): {exc}"
@@ -608,7 +650,9 @@ def run_fmpy(
     finally:
         tyre.close()
         car.close()
-    return History.from_array(out, label=f"fmpy {scheme} h={step:g}")
+    label = (f"fmpy {scheme}{' derivatives' if derivatives else ''}"
+             f"{'' if feedthrough else ' without feedthrough'} h={step:g}")
+    return History.from_array(out, label=label)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -632,9 +676,14 @@ def run_libcosim(
     OVERRIDE TIMING (measured, ``tests/python/test_cosim.py``): a value given to
     ``slave_real_values`` between ``step()`` calls, when the execution is at t_k (k steps
     done; also before the first ``step()``, which initialises the execution), is set on the FMU
-    before its ``doStep(t_k, h)``.  With the FMUs' input timing it is therefore the value at
-    t_k+1, so road sample k + 1 is given before the (k+1)-th ``step()``: exactly the samples
-    :func:`run_fmpy` sets, and the two masters agree to round-off.
+    before its ``doStep(t_k, h)``: the input at t_k (standard FMI timing), so road sample k is
+    given before the (k+1)-th ``step()``, the samples :func:`run_fmpy` sets.
+
+    libcosim reads each output right after ``doStep`` and sets the connected inputs before the
+    next one; it does not read tyre.hubFz again after setting tyre.hubZ, so the car receives
+    the tyre force at t_k+1 computed with the wheel position of t_k (the tyre's held input),
+    where :func:`run_fmpy` re-reads it (the declared feedthrough).  The recorded hubFz and
+    contactForce are those values.
 
     The histories come from a buffered time-series observer, which also records the initial
     values (step 0, after initialisation).  libcosim counts time in integer nanoseconds, so the
@@ -699,7 +748,7 @@ def run_libcosim(
 
     road_vr = [tyre_m.vr["roadZ"]]
     for k in range(n):
-        manipulator.slave_real_values(ti, road_vr, [float(road[k + 1])])
+        manipulator.slave_real_values(ti, road_vr, [float(road[k])])
         if not ex.step(1):
             raise fail(f"step {k} (t = {k * step:g} s) failed")
 
@@ -812,12 +861,14 @@ class ScenarioRun:
     wall_s: float
 
 
-def run_scenario(scenario: Scenario, step: float, scheme: str = "jacobi") -> ScenarioRun:
-    """Co-simulates `scenario` with the fmpy master at communication step `step` and runs the
-    monolithic reference on the same road samples (the examples' common part)."""
+def run_scenario(scenario: Scenario, step: float, scheme: str = "jacobi",
+                 derivatives: bool = False) -> ScenarioRun:
+    """Co-simulates `scenario` with the fmpy master at communication step `step` (input
+    derivatives set if `derivatives`, see :func:`run_fmpy`) and runs the monolithic reference
+    on the same road samples (the examples' common part)."""
     _, road = road_samples(scenario, step)
     t0 = time.perf_counter()
-    cosim = run_fmpy(scenario, step, scheme=scheme, road=road)
+    cosim = run_fmpy(scenario, step, scheme=scheme, road=road, derivatives=derivatives)
     wall = time.perf_counter() - t0
     reference, summary = monolithic(scenario, step)
     return ScenarioRun(road, cosim, reference, summary, wall)

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use faer::c64;
 use ringtire::dynamics::{
-    Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams,
-    Rayleigh,
+    Contact, InputPath, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar,
+    QuarterCarParams, Rayleigh,
 };
 use ringtire::ring::frame;
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
@@ -564,4 +564,127 @@ fn tiny_steps_leave_the_quarter_car_as_it_was() {
 fn half_step_of_the_response(changed: &[f64], plain: &[f64]) -> f64 {
     let r: Vec<f64> = changed.iter().zip(plain).map(|(a, b)| a - b).collect();
     r.windows(2).fold(0.0f64, |m, w| m.max(0.5 * (w[1] - w[0]).abs()))
+}
+
+// ------------------------------------------------------------------------------------------
+// Inputs set at a communication point (FMI timing, issue 12): jumps and paths.
+
+/// A jump of the inputs at the current time ([`Integrator::set_inputs`]): the displacements do
+/// not move, the velocities jump by the dampers' impulse (a wheel-centre jump dz gives the ring
+/// the vertical momentum betaK s_zz dz, a road jump dr under a closed contact cContact dr, as a
+/// jump within a vanishing step does), and the acceleration is again the balance of the new
+/// forces, M a = f - C v - K u, to round-off (Newmark's invariant).
+#[test]
+fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let contact = Contact { stiffness: 2e6, damping: 50.0 };
+    let on_road = Arc::new(LinearRing::clone(&sys).with_contact(contact).unwrap());
+    let (dz, dr) = (1e-6, 1e-6);
+    let base = Inputs { base_fz: 100.0, ..zero() };
+    let cases = [
+        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..base }, LIGHT.beta_k * sys.s_hub_zz() * dz),
+        ("roadZ", on_road, Inputs { road_z: dr, ..base }, contact.damping * dr),
+        ("baseFz", sys.clone(), Inputs { base_fz: 150.0, ..base }, 0.0),
+    ];
+    for (name, sys, jump, expected) in cases {
+        let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+        for _ in 0..50 {
+            it.advance(1e-4, &base).unwrap();
+        }
+        let before = it.state().clone();
+        it.set_inputs(&jump).unwrap();
+        let st = it.state();
+        assert_eq!(st.u, before.u, "{name}: the displacements moved");
+        let dp = vertical_momentum(&sys, &st.v) - vertical_momentum(&sys, &before.v);
+        println!("{name} jump: momentum change {dp:.6e} N s, expected {expected:.6e} N s");
+        assert!((dp - expected).abs() <= 1e-12 * expected.abs().max(1e-9), "{name}: {dp:e} vs {expected:e}");
+        // The balance with the new inputs, relative to the largest force term.
+        let n = st.u.len();
+        let mut r = vec![0.0; n];
+        sys.forcing_add(st.mode, 1.0, &jump, &mut r);
+        sys.internal_force_add(st.mode, -1.0, &st.u, &st.v, &mut r);
+        let scale = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = (0..n).map(|i| (sys.mass()[i] * st.a[i] - r[i]).abs()).fold(0.0f64, f64::max);
+        assert!(worst <= 1e-9 * scale, "{name}: balance off by {worst:e} of {scale:e}");
+        // Two jumps add up to the jump to the last value.
+        let mut twice = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+        twice.restore(&before).unwrap();
+        twice.set_inputs(&Inputs::lerp(&base, &jump, 0.3)).unwrap();
+        twice.set_inputs(&jump).unwrap();
+        for (a, b) in [(&twice.state().v, &st.v), (&twice.state().a, &st.a)] {
+            let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(max_difference(a, b) <= 1e-12 * scale, "{name}: two jumps differ from one");
+        }
+    }
+}
+
+/// Advancing along the line from the inputs in effect to the next values is
+/// [`Integrator::advance`] to them, to round-off, with and without sub-steps.
+#[test]
+fn advancing_along_a_line_is_advancing_to_its_end() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    for h in [1e-4, 3e-4] {
+        let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+        let mut b = a.clone();
+        let mut prev = zero();
+        for k in 1..=200 {
+            let t = k as f64 * h;
+            let next = Inputs {
+                base_fz: 100.0 * (2.0 * PI * 90.0 * t).sin(),
+                hub_z: 1e-4 * (2.0 * PI * 30.0 * t).sin(),
+                ..zero()
+            };
+            a.advance(h, &next).unwrap();
+            let d1 = Inputs::from_array(std::array::from_fn(|j| (next.to_array()[j] - prev.to_array()[j]) / h));
+            b.advance_along(h, &InputPath { value: prev, d1, d2: zero() }).unwrap();
+            prev = next;
+        }
+        let (sa, sb) = (a.state(), b.state());
+        let scale = sa.u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(max_difference(&sa.u, &sb.u) <= 1e-9 * scale, "h = {h:e}: {:e}", max_difference(&sa.u, &sb.u));
+        assert!((sa.time - sb.time).abs() <= 1e-15);
+    }
+}
+
+/// The quarter car driven by a force: a jump of hubFz by dF changes the wheel's acceleration by
+/// dF / mu and nothing else.
+#[test]
+fn a_force_jump_on_the_quarter_car_is_an_acceleration_jump() {
+    let p = QuarterCarParams::default();
+    let sys = Arc::new(QuarterCar::new(p).unwrap());
+    let rest = Inputs { hub_force_z: p.static_hub_force(), ..zero() };
+    let mut it = Integrator::new(sys, Method::default(), 1e-4, rest, 0.0).unwrap();
+    for k in 0..100 {
+        it.advance(1e-4, &Inputs { hub_force_z: rest.hub_force_z + 50.0 * (k as f64 * 0.1).sin(), ..zero() }).unwrap();
+    }
+    let before = it.state().clone();
+    let df = 10.0;
+    it.set_inputs(&Inputs { hub_force_z: before.inputs.hub_force_z + df, ..zero() }).unwrap();
+    let st = it.state();
+    assert_eq!((st.u.clone(), st.v.clone(), st.a[0]), (before.u.clone(), before.v.clone(), before.a[0]));
+    assert!((st.a[1] - before.a[1] - df / p.mu).abs() <= 1e-12 * (df / p.mu));
+}
+
+/// A master clock that computes each step as (k + 1) H - k H (fmpy's simulate_fmu) passes H
+/// plus or minus a few ulp of t, 2e-12 of H at t = 1 s: the run is that with H exactly, bit for
+/// bit, with one factorisation (such a step once split into two half steps, which changed the
+/// 350 Hz response by 0.35 % after 4 s).
+#[test]
+fn a_jittering_master_clock_changes_nothing() {
+    let sys = system(RingParams::paper_load_case(), Rayleigh { alpha_m: 0.0, beta_k: 3e-5 });
+    let h = 1e-4;
+    let w = 2.0 * PI * 350.0;
+    let mut exact = Integrator::new(sys.clone(), Method::default(), h, zero(), 0.0).unwrap();
+    let mut jittered = exact.clone();
+    let mut longest = 0.0f64;
+    for k in 0..40_000u64 {
+        let v = Inputs { base_fz: (w * k as f64 * h).cos(), ..zero() };
+        exact.advance_along(h, &InputPath::hold(v)).unwrap();
+        let hk = (k + 1) as f64 * h - k as f64 * h;
+        longest = longest.max(hk / h - 1.0);
+        jittered.advance_along(hk, &InputPath::hold(v)).unwrap();
+    }
+    assert!(longest > 1e-12, "the clock did not jitter above H ({longest:e})");
+    assert_eq!(exact.state().u, jittered.state().u);
+    assert_eq!(jittered.factorisations(), 1);
 }

@@ -8,9 +8,9 @@ use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::sync::Arc;
 
-use ringtire::dynamics::{Contact, LinearRing, Method, QuarterCarParams, Rayleigh, RingQuarterCar};
+use ringtire::dynamics::{Contact, LinearRing, Method, QuarterCarParams, Rayleigh, RingQuarterCar, harmonic_response};
 use ringtire::road::{RandomRoad, RoadProfile};
-use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
+use ringtire::{Base, Damping, FrfPoint, NewtonOptions, Ring, RingParams, Scheme, StationaryState};
 use ringtire_plot::{CampbellFigure, FrfFigure, FrfMapFigure, ModeShapesFigure, ShapeFigure};
 use serde::Serialize;
 use stability::Stability;
@@ -92,6 +92,18 @@ enum Command {
         /// Rotation speeds of the curves, rad/s, comma-separated [default: --omega].
         #[arg(long, value_delimiter = ',', requires = "plot", allow_hyphen_values = true)]
         speeds: Vec<f64>,
+        /// Compute the response by time integration instead (average-acceleration Newmark at
+        /// this step, s, driven by the exact cosine from rest; Rayleigh damping only): the
+        /// steady state fitted over the last --fit seconds of --duration. The difference to the
+        /// frequency-domain response is the integrator's own error.
+        #[arg(long, conflicts_with = "plot")]
+        time_step: Option<f64>,
+        /// Length of each time-domain run, s (--time-step).
+        #[arg(long, default_value_t = 2.0, requires = "time_step")]
+        duration: f64,
+        /// Fit window at the end of each time-domain run, s (whole periods; --time-step).
+        #[arg(long, default_value_t = 0.2, requires = "time_step")]
+        fit: f64,
         #[command(flatten)]
         out: OutArgs,
         #[arg(long)]
@@ -726,7 +738,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             stability::print(&warnings);
         }
-        Command::Frf { model, sweep, plot, speeds, out: dest, json } => {
+        Command::Frf { model, sweep, plot, speeds, time_step, duration, fit, out: dest, json } => {
             if plot {
                 let freqs = sweep.frequencies()?;
                 let p = model.checked_params()?;
@@ -769,8 +781,30 @@ fn run(cli: Cli) -> Result<(), String> {
             let freqs = sweep.frequencies()?;
             let (ring, st) = model.solve()?;
             let matrices = ring.linearise(&st);
-            let points = matrices.frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?;
             let warnings = stability::static_warnings(&[Stability::of(&matrices)], "");
+            let points = match time_step {
+                None => matrices.frf(&freqs, &sweep.damping()).map_err(|e| e.to_string())?,
+                Some(dt) => {
+                    if sweep.loss_factor != 0.0 {
+                        return Err(format!(
+                            "--loss-factor = {} is a frequency-domain damping; with --time-step use --alpha-m and --beta-k",
+                            sweep.loss_factor
+                        ));
+                    }
+                    let rayleigh = Rayleigh { alpha_m: sweep.alpha_m, beta_k: sweep.beta_k };
+                    let sys = Arc::new(LinearRing::new(matrices, rayleigh).map_err(|e| e.to_string())?);
+                    let mut points = Vec::new();
+                    for &f in &freqs {
+                        let run = |along_x| {
+                            harmonic_response(&sys, Method::default(), dt, f, duration, fit, along_x)
+                                .map_err(|e| e.to_string())
+                        };
+                        let ([xx, zx], [xz, zz]) = (run(true)?, run(false)?);
+                        points.push(FrfPoint { frequency_hz: f, h: [[xx, xz], [zx, zz]] });
+                    }
+                    points
+                }
+            };
             let out: Vec<FrfOut> = points
                 .iter()
                 .map(|p| {

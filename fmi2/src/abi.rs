@@ -625,34 +625,38 @@ pub unsafe fn get_directional_derivative<M: Model>(
     unsafe { with::<M>(c, Func::GetDirectionalDerivative, |i| i.get_directional_derivative(u, k, dk, du)) }
 }
 
-/// `fmi2SetRealInputDerivatives` (not supported; the arrays are not read).
+/// `fmi2SetRealInputDerivatives`.
 ///
 /// # Safety
 /// See the module documentation.
 pub unsafe fn set_real_input_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: each array is NULL or has `nvr` elements by the contract.
+    let (vr, order, value) = unsafe { (slice(vr, nvr), slice(order, nvr), slice(value, nvr)) };
     // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetRealInputDerivatives, |i| i.set_real_input_derivatives()) }
+    unsafe { with::<M>(c, Func::SetRealInputDerivatives, |i| i.set_real_input_derivatives(vr, order, value)) }
 }
 
-/// `fmi2GetRealOutputDerivatives` (not supported; the arrays are not touched).
+/// `fmi2GetRealOutputDerivatives`.
 ///
 /// # Safety
 /// See the module documentation.
 pub unsafe fn get_real_output_derivatives<M: Model>(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *mut fmi2Real,
 ) -> fmi2Status {
+    // SAFETY: each array is NULL or has `nvr` elements by the contract.
+    let (vr, order, value) = unsafe { (slice(vr, nvr), slice(order, nvr), out_array(value, nvr)) };
     // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetRealOutputDerivatives, |i| i.get_real_output_derivatives()) }
+    unsafe { with::<M>(c, Func::GetRealOutputDerivatives, |i| i.get_real_output_derivatives(vr, order, value)) }
 }
 
 /// `fmi2DoStep`.

@@ -651,6 +651,9 @@ impl DefaultExperiment {
         DefaultExperiment { start_time: None, stop_time: None, tolerance: None, step_size: None };
 }
 
+/// The highest `maxOutputDerivativeOrder` the layer accepts.
+pub const MAX_OUTPUT_DERIVATIVE_ORDER: u32 = 2;
+
 /// The `<CoSimulation>` capability flags.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct CoSimulationCapabilities {
@@ -659,9 +662,12 @@ pub struct CoSimulationCapabilities {
     /// `canHandleVariableCommunicationStepSize`; when false the layer rejects a step size that
     /// differs from the first one.
     pub can_handle_variable_communication_step_size: bool,
-    /// `canInterpolateInputs` (the layer supports only `false`).
+    /// `canInterpolateInputs`; when true the layer accepts `fmi2SetRealInputDerivatives` for
+    /// continuous Real inputs and hands orders 1 and 2 to the model through
+    /// [`Store::real_derivative`](crate::Store::real_derivative).
     pub can_interpolate_inputs: bool,
-    /// `maxOutputDerivativeOrder` (the layer supports only 0).
+    /// `maxOutputDerivativeOrder` (at most [`MAX_OUTPUT_DERIVATIVE_ORDER`]); when > 0 the layer
+    /// answers `fmi2GetRealOutputDerivatives` through `Model::output_derivative`.
     pub max_output_derivative_order: u32,
     /// `canRunAsynchronuously` (sic, as in the standard; the layer supports only `false`).
     pub can_run_asynchronuously: bool,
@@ -962,11 +968,11 @@ impl ModelDescription {
             }
         }
         let caps = &self.capabilities;
-        if caps.can_interpolate_inputs {
-            top("canInterpolateInputs=true is not supported by fmi2-cs".into());
-        }
-        if caps.max_output_derivative_order != 0 {
-            top("maxOutputDerivativeOrder > 0 is not supported by fmi2-cs".into());
+        if caps.max_output_derivative_order > MAX_OUTPUT_DERIVATIVE_ORDER {
+            top(format!(
+                "maxOutputDerivativeOrder = {} is outside the range fmi2-cs supports, [0, {MAX_OUTPUT_DERIVATIVE_ORDER}]",
+                caps.max_output_derivative_order
+            ));
         }
         if caps.can_run_asynchronuously {
             top("canRunAsynchronuously=true is not supported by fmi2-cs".into());
@@ -1774,10 +1780,10 @@ mod tests {
         let d = ModelDescription { log_categories: const { &[LogCategory::new("logStatusError", "mine")] }, ..GOOD };
         assert!(errors(&d).mentions(None, "reserved by the fmi2-cs layer"));
         let d = GOOD.capabilities(CoSimulationCapabilities {
-            max_output_derivative_order: 1,
+            max_output_derivative_order: 3,
             ..CoSimulationCapabilities::DEFAULT
         });
-        assert!(errors(&d).mentions(None, "maxOutputDerivativeOrder"));
+        assert!(errors(&d).mentions(None, "maxOutputDerivativeOrder = 3 is outside"));
         let d = GOOD.default_experiment(DefaultExperiment {
             start_time: Some(2.0),
             stop_time: Some(1.0),

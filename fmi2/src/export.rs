@@ -380,7 +380,7 @@ macro_rules! export_fmi2 {
             }
         }
 
-        /// FMI 2.0 `fmi2SetRealInputDerivatives` (not supported: fmi2Error).
+        /// FMI 2.0 `fmi2SetRealInputDerivatives` (fmi2Error unless `canInterpolateInputs`).
         ///
         /// # Safety
         /// The FMI 2.0 contract for the arguments.
@@ -396,7 +396,7 @@ macro_rules! export_fmi2 {
             unsafe { $crate::abi::set_real_input_derivatives::<$model>(c, vr, nvr, order, value) }
         }
 
-        /// FMI 2.0 `fmi2GetRealOutputDerivatives` (not supported: fmi2Error).
+        /// FMI 2.0 `fmi2GetRealOutputDerivatives` (fmi2Error unless `maxOutputDerivativeOrder` > 0).
         ///
         /// # Safety
         /// The FMI 2.0 contract for the arguments.

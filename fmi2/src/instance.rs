@@ -783,6 +783,7 @@ impl<M: Model> Instance<M> {
             Ok(()) => {
                 self.time = end;
                 self.store.set_time(end);
+                self.store.clear_derivatives();
                 self.dirty = false;
                 Self::ok_or_warning(warned)
             }
@@ -813,26 +814,122 @@ impl<M: Model> Instance<M> {
         self.fail(FN, Status::Error, msg)
     }
 
-    /// `fmi2SetRealInputDerivatives`: not supported.
-    pub(crate) fn set_real_input_derivatives(&mut self) -> Status {
+    /// `fmi2SetRealInputDerivatives`: the first and second time derivatives of continuous Real
+    /// inputs at the current communication point, for the next step only (a step forgets them);
+    /// the outputs are brought up to date at the next get, as after `fmi2SetReal`.
+    /// Higher orders are accepted and not used. Refused (fmi2Error, nothing changed) without
+    /// `canInterpolateInputs`, for a variable that is not a continuous Real input, an order
+    /// below 1 or a value that is not finite.
+    pub(crate) fn set_real_input_derivatives(
+        &mut self,
+        vrs: Option<&[u32]>,
+        orders: Option<&[i32]>,
+        values: Option<&[f64]>,
+    ) -> Status {
         const FN: Func = Func::SetRealInputDerivatives;
         guard!(self, FN);
-        self.fail(
-            FN,
-            Status::Error,
-            "not supported: this FMU cannot interpolate inputs (canInterpolateInputs=\"false\")",
-        )
+        if !self.desc.capabilities.can_interpolate_inputs {
+            return self.fail(
+                FN,
+                Status::Error,
+                "not supported: this FMU cannot interpolate inputs (canInterpolateInputs=\"false\")",
+            );
+        }
+        let vrs = arg!(self, FN, vrs, "vr[]");
+        let orders = arg!(self, FN, orders, "order[]");
+        let values = arg!(self, FN, values, "value[]");
+        for ((vr, order), x) in vrs.iter().zip(orders).zip(values) {
+            let Some(slot) = self.store.slot(BaseType::Real, *vr) else {
+                return self.unknown_vr(FN, BaseType::Real, *vr);
+            };
+            let var = self.store.variable_of_slot(BaseType::Real, slot);
+            if var.causality != Causality::Input || var.variability != Variability::Continuous {
+                let msg = format!(
+                    "variable \"{}\" (vr {vr}) is not a continuous Real input: only those have input derivatives",
+                    var.name
+                );
+                return self.fail(FN, Status::Error, msg);
+            }
+            if *order < 1 {
+                let msg =
+                    format!("order {order} for variable \"{}\" (vr {vr}) is outside the allowed range >= 1", var.name);
+                return self.fail(FN, Status::Error, msg);
+            }
+            if !x.is_finite() {
+                let msg = format!(
+                    "derivative of order {order} = {x} for variable \"{}\" (vr {vr}) is not finite (allowed: finite values)",
+                    var.name
+                );
+                return self.fail(FN, Status::Error, msg);
+            }
+        }
+        for ((vr, order), x) in vrs.iter().zip(orders).zip(values) {
+            if *order <= 2 {
+                let slot = self.store.slot(BaseType::Real, *vr).expect("checked above");
+                self.store.set_real_derivative_at(slot, *order as usize, *x);
+            }
+        }
+        // Outputs may depend on the inputs' rates (a damper driven by an input): the next get
+        // brings them up to date.
+        if !vrs.is_empty() {
+            self.dirty = true;
+        }
+        Status::Ok
     }
 
-    /// `fmi2GetRealOutputDerivatives`: not supported.
-    pub(crate) fn get_real_output_derivatives(&mut self) -> Status {
+    /// `fmi2GetRealOutputDerivatives`: time derivatives of Real outputs at the current time, up
+    /// to `maxOutputDerivativeOrder`, from [`Model::output_derivative`].
+    pub(crate) fn get_real_output_derivatives(
+        &mut self,
+        vrs: Option<&[u32]>,
+        orders: Option<&[i32]>,
+        out: Option<Out<'_, f64>>,
+    ) -> Status {
         const FN: Func = Func::GetRealOutputDerivatives;
         guard!(self, FN);
-        self.fail(
-            FN,
-            Status::Error,
-            "not supported: this FMU does not compute output derivatives (maxOutputDerivativeOrder=\"0\")",
-        )
+        let max = self.desc.capabilities.max_output_derivative_order;
+        if max == 0 {
+            return self.fail(
+                FN,
+                Status::Error,
+                "not supported: this FMU does not compute output derivatives (maxOutputDerivativeOrder=\"0\")",
+            );
+        }
+        let vrs = arg!(self, FN, vrs, "vr[]");
+        let orders = arg!(self, FN, orders, "order[]");
+        let mut out = arg!(self, FN, out, "value[]");
+        for (vr, order) in vrs.iter().zip(orders) {
+            let Some(slot) = self.store.slot(BaseType::Real, *vr) else {
+                return self.unknown_vr(FN, BaseType::Real, *vr);
+            };
+            let var = self.store.variable_of_slot(BaseType::Real, slot);
+            if var.causality != Causality::Output {
+                let msg = format!("variable \"{}\" (vr {vr}) is not an output", var.name);
+                return self.fail(FN, Status::Error, msg);
+            }
+            if *order < 1 || *order as u32 > max {
+                let msg = format!(
+                    "order {order} for output \"{}\" (vr {vr}) is outside the allowed range [1, {max}] (maxOutputDerivativeOrder)",
+                    var.name
+                );
+                return self.fail(FN, Status::Error, msg);
+            }
+        }
+        let mut status = match self.refresh(FN) {
+            Ok(s) => s,
+            Err(s) => return s,
+        };
+        let mut ctx = Context::new(&self.logger, &self.name, self.resource_location.as_deref(), self.time);
+        for (i, (vr, order)) in vrs.iter().zip(orders).enumerate().take(out.len()) {
+            match self.model.output_derivative(&self.store, *vr, *order as u32, &mut ctx) {
+                Ok(x) => out.set(i, x),
+                Err(e) => return self.model_failed(FN, e, false),
+            }
+        }
+        if ctx.warned() {
+            status = Status::Warning;
+        }
+        status
     }
 
     /// `fmi2GetDirectionalDerivative`.
@@ -1583,8 +1680,8 @@ mod tests {
         ] {
             let (mut i, log) = ready();
             let s = match f {
-                0 => i.set_real_input_derivatives(),
-                1 => i.get_real_output_derivatives(),
+                0 => i.set_real_input_derivatives(Some(&[1]), Some(&[1]), Some(&[0.5])),
+                1 => i.get_real_output_derivatives(Some(&[2]), Some(&[1]), o(&mut [0.0])),
                 2 => i.get_directional_derivative(Some(&[]), Some(&[]), Some(&[]), o(&mut [])),
                 _ => i.cancel_step(),
             };
@@ -1854,5 +1951,158 @@ mod tests {
     fn time_tolerance_scales() {
         assert!(time_tolerance(1e6, 1e6, 0.1) > 1e-9);
         assert!(time_tolerance(0.0, 0.0, 1e-3) < 1e-17);
+    }
+
+    // An integrator y' = u of an input that can be interpolated: u(tau) = u + u' tau over a
+    // step (u' set with fmi2SetRealInputDerivatives, 0 if not), y exact; dy/dt = u at the end.
+    static RAMP_VARS: &[ScalarVariable] = &[
+        ScalarVariable::real("u", 0, C::Input, V::Continuous).start(0.0),
+        ScalarVariable::real("y", 1, C::Output, V::Continuous).depends_on(&[]).initially_depends_on(&[]),
+        ScalarVariable::real("p", 2, C::Parameter, V::Fixed).start(0.0),
+    ];
+    static RAMP: ModelDescription =
+        ModelDescription::new("Ramp", "Ramp", RAMP_VARS).capabilities(crate::description::CoSimulationCapabilities {
+            can_interpolate_inputs: true,
+            max_output_derivative_order: 1,
+            ..crate::description::CoSimulationCapabilities::DEFAULT
+        });
+
+    #[derive(Clone, Debug)]
+    struct Ramp {
+        y: f64,
+        u_end: f64,
+    }
+
+    impl Model for Ramp {
+        fn description() -> &'static ModelDescription {
+            &RAMP
+        }
+        fn new() -> Self {
+            Ramp { y: 0.0, u_end: 0.0 }
+        }
+        fn exit_initialization_mode(&mut self, v: &mut Store, _: &mut Context<'_>) -> Result<(), ModelError> {
+            v.set_real(1, self.y);
+            Ok(())
+        }
+        fn update_outputs(&mut self, v: &mut Store, _: &mut Context<'_>) -> Result<(), ModelError> {
+            v.set_real(1, self.y);
+            Ok(())
+        }
+        fn do_step(&mut self, v: &mut Store, _: f64, h: f64, _: &mut Context<'_>) -> Result<(), ModelError> {
+            let (u, du) = (v.real(0), v.real_derivative(0, 1).unwrap_or(0.0));
+            assert!(v.real_derivative(0, 3).is_none());
+            self.y += u * h + 0.5 * du * h * h;
+            self.u_end = u + du * h;
+            v.set_real(1, self.y);
+            Ok(())
+        }
+        fn output_derivative(&self, _: &Store, vr: u32, _: u32, _: &mut Context<'_>) -> Result<f64, ModelError> {
+            assert_eq!(vr, 1);
+            Ok(self.u_end)
+        }
+        fn save_state(&self, out: &mut Vec<u8>) {
+            out.extend_from_slice(&self.y.to_bits().to_le_bytes());
+            out.extend_from_slice(&self.u_end.to_bits().to_le_bytes());
+        }
+        fn restore_state(_: &Store, b: &[u8], _: &mut Context<'_>) -> Result<Self, ModelError> {
+            let f = |i: usize| f64::from_le_bytes(b[8 * i..8 * i + 8].try_into().unwrap());
+            Ok(Ramp { y: f(0), u_end: f(1) })
+        }
+    }
+
+    fn ramp() -> (Instance<Ramp>, Log) {
+        let log: Log = Rc::default();
+        let l2 = Rc::clone(&log);
+        let sink: Sink = Box::new(move |s, c, m| l2.borrow_mut().push((s, c.into(), m.into())));
+        let mut i = Instance::<Ramp>::instantiate(
+            InstantiateArgs {
+                name: Some("ramp".into()),
+                fmu_type: fmi2CoSimulation,
+                guid: Some(RAMP.guid()),
+                resource_location: None,
+                logging_on: false,
+            },
+            Some(sink),
+        )
+        .expect("instantiate");
+        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        (i, log)
+    }
+
+    fn ramp_y(i: &mut Instance<Ramp>) -> f64 {
+        let mut y = 0.0;
+        assert_eq!(i.get_real(Some(&[1]), o1(&mut y)), Status::Ok);
+        y
+    }
+
+    /// Input derivatives reach the next step only (the integral of a ramp is exact: u h +
+    /// u' h^2 / 2), and the output derivative is the model's.
+    #[test]
+    fn input_derivatives_apply_to_the_next_step_only() {
+        let (mut i, _) = ramp();
+        assert_eq!(i.set_real(Some(&[0]), Some(&[2.0])), Status::Ok);
+        // Order 3 is accepted and not used.
+        assert_eq!(i.set_real_input_derivatives(Some(&[0, 0]), Some(&[1, 3]), Some(&[4.0, 9.0])), Status::Ok);
+        assert_eq!(i.do_step(0.0, 0.5), Status::Ok);
+        assert_eq!(ramp_y(&mut i), 2.0 * 0.5 + 0.5 * 4.0 * 0.25);
+        let mut dy = 0.0;
+        assert_eq!(i.get_real_output_derivatives(Some(&[1]), Some(&[1]), o1(&mut dy)), Status::Ok);
+        assert_eq!(dy, 4.0);
+        // The next step holds u (the derivative was forgotten).
+        assert_eq!(i.do_step(0.5, 0.5), Status::Ok);
+        assert_eq!(ramp_y(&mut i), 1.5 + 2.0 * 0.5);
+    }
+
+    #[test]
+    fn input_derivative_refusals_change_nothing() {
+        for (vr, order, x, needle) in [
+            (1, 1, 1.0, "is not a continuous Real input"),
+            (2, 1, 1.0, "is not a continuous Real input"),
+            (0, 0, 1.0, "order 0"),
+            (0, 1, f64::NAN, "is not finite"),
+            (9, 1, 1.0, "unknown value reference 9"),
+        ] {
+            let (mut i, log) = ramp();
+            // A valid element first: a refused call must not set it either.
+            let s = i.set_real_input_derivatives(Some(&[0, vr]), Some(&[1, order]), Some(&[5.0, x]));
+            assert_eq!(s, Status::Error);
+            assert!(last(&log).contains(needle), "{}", last(&log));
+            assert_eq!(i.store.real_derivative(0, 1), None, "a refused call set a derivative");
+        }
+        for (vr, order, needle) in [(1, 2, "outside the allowed range [1, 1]"), (0, 1, "is not an output")] {
+            let (mut i, log) = ramp();
+            let mut x = 0.0;
+            assert_eq!(i.get_real_output_derivatives(Some(&[vr]), Some(&[order]), o1(&mut x)), Status::Error);
+            assert!(last(&log).contains(needle), "{}", last(&log));
+        }
+    }
+
+    /// An FMU state taken after setting a derivative carries it.
+    #[test]
+    fn fmu_states_carry_the_input_derivatives() {
+        let (mut i, _) = ramp();
+        assert_eq!(i.set_real(Some(&[0]), Some(&[1.0])), Status::Ok);
+        assert_eq!(i.set_real_input_derivatives(Some(&[0]), Some(&[1]), Some(&[3.0])), Status::Ok);
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(i.get_fmu_state(Some(&mut st)), Status::Ok);
+        let mut size = 0usize;
+        assert_eq!(i.serialized_fmu_state_size(st, o1(&mut size)), Status::Ok);
+        let mut bytes = vec![0u8; size];
+        assert_eq!(i.serialize_fmu_state(st, o(&mut bytes)), Status::Ok);
+        assert_eq!(i.do_step(0.0, 1.0), Status::Ok);
+        let first = ramp_y(&mut i);
+        assert_eq!(first, 1.0 + 1.5);
+        assert_eq!(i.set_fmu_state(st), Status::Ok);
+        assert_eq!(i.do_step(0.0, 1.0), Status::Ok);
+        assert_eq!(ramp_y(&mut i), first);
+        let mut back: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(i.deserialize_fmu_state(Some(&bytes), Some(&mut back)), Status::Ok);
+        assert_eq!(i.set_fmu_state(back), Status::Ok);
+        assert_eq!(i.do_step(0.0, 1.0), Status::Ok);
+        assert_eq!(ramp_y(&mut i), first);
+        assert_eq!(i.free_fmu_state(Some(&mut st)), Status::Ok);
+        assert_eq!(i.free_fmu_state(Some(&mut back)), Status::Ok);
     }
 }

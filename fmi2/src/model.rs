@@ -48,6 +48,14 @@ pub trait Model: Clone + Send + 'static {
     /// (the store being restored along with it).
     fn restore_state(vars: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError>;
 
+    /// `fmi2GetRealOutputDerivatives` for one output `vr` and an order in
+    /// [1, `maxOutputDerivativeOrder`] (the layer checks both): the time derivative at the
+    /// current time, with the outputs up to date. The default refuses.
+    fn output_derivative(&self, vars: &Store, vr: u32, order: u32, ctx: &mut Context<'_>) -> Result<f64, ModelError> {
+        let _ = (vars, ctx);
+        Err(ModelError::error(format!("this model gives no derivative of order {order} for output vr {vr}")))
+    }
+
     /// `fmi2GetDirectionalDerivative`, only called when the description says
     /// `providesDirectionalDerivative`: `dv_unknown = J * dv_known` with
     /// `J[i][j] = d unknowns[i] / d knowns[j]` (all Real value references). The default refuses.

@@ -5,7 +5,7 @@
 //! | field | bytes |
 //! | --- | --- |
 //! | magic `FMI2CSST` | 8 |
-//! | format version (1) | u32 |
+//! | format version (2) | u32 |
 //! | total length, checksum included | u64 |
 //! | model identifier | u32 length + UTF-8 |
 //! | GUID | u32 length + UTF-8 |
@@ -18,6 +18,7 @@
 //! | Integer values | u32 count + i32 each |
 //! | Boolean values | u32 count + u8 (0/1) each |
 //! | String values | u32 count + (u32 length + UTF-8) each |
+//! | input derivatives (orders 1, 2 of each Real; NaN: not set) | 2 f64 per Real value |
 //! | model state version | u32 |
 //! | model payload | u64 length + bytes |
 //! | checksum: FNV-1a 64 of everything before it | u64 |
@@ -32,7 +33,7 @@ use crate::store::Store;
 /// The magic at the start of a serialized state.
 pub const MAGIC: [u8; 8] = *b"FMI2CSST";
 /// The format version written and accepted.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Magic + version + total length.
 const HEADER_LEN: usize = 8 + 4 + 8;
 
@@ -179,6 +180,10 @@ pub(crate) fn encode<M: Model>(s: &Snapshot<M>, guid: &str) -> Vec<u8> {
     out.extend_from_slice(&(st.strings().len() as u32).to_le_bytes());
     for x in st.strings() {
         put_str(&mut out, x.as_bytes());
+    }
+    // The input derivatives set for the next step (NaN where none).
+    for x in st.derivatives().iter().flatten() {
+        out.extend_from_slice(&x.to_bits().to_le_bytes());
     }
 
     out.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
@@ -357,6 +362,9 @@ pub(crate) fn decode<M: Model>(
         let s = std::str::from_utf8(b).map_err(|_| DecodeError::Format("a String value is not valid UTF-8".into()))?;
         *x = CString::new(s).map_err(|_| DecodeError::Format("a String value contains NUL".into()))?;
     }
+    for x in store.derivatives_mut().iter_mut().flatten() {
+        *x = r.f64("an input derivative")?;
+    }
 
     let mv = r.u32("the model state version")?;
     if mv != M::STATE_VERSION {
@@ -501,8 +509,8 @@ mod tests {
         assert!(format_msg(dec(&b, "{g}")).starts_with("wrong magic"));
 
         let mut b = good.clone();
-        b[8] = 2;
-        assert!(format_msg(dec(&b, "{g}")).starts_with("unsupported format version 2"));
+        b[8] = 1;
+        assert!(format_msg(dec(&b, "{g}")).starts_with("unsupported format version 1"));
 
         // Flip one bit in the middle: only the checksum can tell.
         let mut b = good.clone();

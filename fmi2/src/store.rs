@@ -90,6 +90,9 @@ pub struct Store {
     integers: Vec<i32>,
     booleans: Vec<bool>,
     strings: Vec<CString>,
+    /// The first and second time derivatives of each Real set by
+    /// `fmi2SetRealInputDerivatives` for the next step (NaN: not set).
+    derivatives: Vec<[f64; 2]>,
     parameter_revision: u64,
 }
 
@@ -97,6 +100,7 @@ pub struct Store {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct NumericBackup {
     reals: Vec<f64>,
+    derivatives: Vec<[f64; 2]>,
     integers: Vec<i32>,
     booleans: Vec<bool>,
 }
@@ -127,6 +131,7 @@ impl Store {
             integers: vec![0; layout.integer.var_of_slot.len()],
             booleans: vec![false; layout.boolean.var_of_slot.len()],
             strings: vec![CString::default(); layout.string.var_of_slot.len()],
+            derivatives: vec![[f64::NAN; 2]; layout.real.var_of_slot.len()],
             layout: Arc::new(layout),
             parameter_revision: 0,
         };
@@ -158,7 +163,35 @@ impl Store {
                 self.strings[slot] = to_cstring_lossy(start.unwrap_or(""));
             }
         }
+        self.clear_derivatives();
         self.parameter_revision = self.parameter_revision.wrapping_add(1);
+    }
+
+    /// The `order`-th (1 or 2) time derivative of the Real input `vr` set by
+    /// `fmi2SetRealInputDerivatives` since the last step, if any. Panics like [`Store::real`]
+    /// for an undeclared `vr`.
+    pub fn real_derivative(&self, vr: u32, order: usize) -> Option<f64> {
+        let slot = self.slot(BaseType::Real, vr).unwrap_or_else(|| panic!("no Real variable with vr {vr}"));
+        let x = *self.derivatives[slot].get(order.wrapping_sub(1))?;
+        (!x.is_nan()).then_some(x)
+    }
+
+    pub(crate) fn set_real_derivative_at(&mut self, slot: usize, order: usize, x: f64) {
+        self.derivatives[slot][order - 1] = x;
+    }
+
+    /// Forgets the input derivatives (after a step: they concern the step from where they
+    /// were set).
+    pub(crate) fn clear_derivatives(&mut self) {
+        self.derivatives.iter_mut().for_each(|d| *d = [f64::NAN; 2]);
+    }
+
+    pub(crate) fn derivatives(&self) -> &[[f64; 2]] {
+        &self.derivatives
+    }
+
+    pub(crate) fn derivatives_mut(&mut self) -> &mut [[f64; 2]] {
+        &mut self.derivatives
     }
 
     /// The description the store was laid out from.
@@ -370,6 +403,8 @@ impl Store {
     pub(crate) fn save_numeric(&self, b: &mut NumericBackup) {
         b.reals.clear();
         b.reals.extend_from_slice(&self.reals);
+        b.derivatives.clear();
+        b.derivatives.extend_from_slice(&self.derivatives);
         b.integers.clear();
         b.integers.extend_from_slice(&self.integers);
         b.booleans.clear();
@@ -379,6 +414,7 @@ impl Store {
     /// Restores the numeric values saved by [`Store::save_numeric`].
     pub(crate) fn restore_numeric(&mut self, b: &NumericBackup) {
         self.reals.copy_from_slice(&b.reals);
+        self.derivatives.copy_from_slice(&b.derivatives);
         self.integers.copy_from_slice(&b.integers);
         self.booleans.copy_from_slice(&b.booleans);
     }

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuarterCar" guid="{5176482b-7de7-0b1e-4ab9-d681c74bdbdf}" description="Quarter car (sprung and unsprung mass, suspension spring and damper) driven by the tyre&apos;s wheel-centre force" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="QuarterCar" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="QuarterCar" guid="{e4e8b791-42a1-50c9-a682-79c0630bfd9a}" description="Quarter car (sprung and unsprung mass, suspension spring and damper) driven by the tyre&apos;s wheel-centre force" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="QuarterCar" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -81,43 +81,47 @@
       <Real declaredType="Time" min="1e-9" max="1.0" start="0.0001"/>
     </ScalarVariable>
     <!-- index="7" -->
+    <ScalarVariable name="inputExtrapolation" valueReference="40" description="How an input set without derivatives is continued over a step from its value at the step&apos;s start (the value set before fmi2DoStep(t, h) is the input at t): 1 held (no overshoot; sample-and-hold delay h/2, phase lag omega h/2), 2 linear through the last two values, 3 quadratic through the last three (phase-accurate; a step in the input overshoots by 200 % over the next step). Each extrapolates over at most the shortest of the last intervals. Derivatives set with fmi2SetRealInputDerivatives take precedence" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="3" start="3"/>
+    </ScalarVariable>
+    <!-- index="8" -->
     <ScalarVariable name="hubFz" valueReference="10" description="Vertical force of the tyre on the wheel centre (up); (ms + mu) g at static equilibrium" causality="input" variability="continuous">
       <Real declaredType="Force" start="2452.5"/>
     </ScalarVariable>
-    <!-- index="8" -->
+    <!-- index="9" -->
     <ScalarVariable name="hubZ" valueReference="20" description="Wheel-centre displacement from static equilibrium (up); no direct dependence on hubFz" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="9" -->
+    <!-- index="10" -->
     <ScalarVariable name="bodyZ" valueReference="21" description="Body displacement from static equilibrium (up)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="10" -->
+    <!-- index="11" -->
     <ScalarVariable name="bodyAcc" valueReference="22" description="Body acceleration (up)" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Acceleration"/>
     </ScalarVariable>
-    <!-- index="11" -->
+    <!-- index="12" -->
     <ScalarVariable name="suspensionTravel" valueReference="23" description="Suspension compression from static equilibrium, hubZ - bodyZ" causality="output" variability="continuous" initial="calculated">
       <Real declaredType="Length"/>
     </ScalarVariable>
-    <!-- index="12" -->
+    <!-- index="13" -->
     <ScalarVariable name="staticHubFz" valueReference="30" description="Wheel-centre force at static equilibrium, (ms + mu) g: the tyre&apos;s load" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real declaredType="Force"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="8" dependencies=""/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies="1 2 5"/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies="1 2 5"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -69,6 +69,45 @@ impl Method {
     }
 }
 
+/// The inputs over a step as functions of the time tau (s) from its start, a quadratic:
+/// x(tau) = value + d1 tau + d2 tau^2 / 2 (units of the input per s and per s^2).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct InputPath {
+    pub value: Inputs,
+    pub d1: Inputs,
+    pub d2: Inputs,
+}
+
+impl InputPath {
+    /// The inputs held at `value`.
+    pub fn hold(value: Inputs) -> Self {
+        InputPath { value, ..InputPath::default() }
+    }
+
+    /// x(tau).
+    pub fn at(&self, tau: f64) -> Inputs {
+        let (x, d1, d2) = (self.value.to_array(), self.d1.to_array(), self.d2.to_array());
+        Inputs::from_array(std::array::from_fn(|k| x[k] + tau * (d1[k] + 0.5 * tau * d2[k])))
+    }
+
+    /// dx/dtau at tau.
+    pub fn rate(&self, tau: f64) -> Inputs {
+        let (d1, d2) = (self.d1.to_array(), self.d2.to_array());
+        Inputs::from_array(std::array::from_fn(|k| d1[k] + tau * d2[k]))
+    }
+
+    /// Every coefficient must be finite.
+    pub fn validate(&self) -> Result<()> {
+        self.value.validate()?;
+        for (what, c) in [("first", &self.d1), ("second", &self.d2)] {
+            if c.to_array().iter().any(|x| !x.is_finite()) {
+                return Err(Error::Invalid(format!("the {what} time derivative of an input is not finite")));
+            }
+        }
+        Ok(())
+    }
+}
+
 struct CacheEntry {
     dt: f64,
     mode: u8,
@@ -120,6 +159,16 @@ impl IntegratorState {
     /// The inverse of [`IntegratorState::encode`] for a system of `dim` unknowns; every byte must
     /// be used.
     pub fn decode(bytes: &[u8], dim: usize) -> Result<Self> {
+        let (state, used) = Self::decode_prefix(bytes, dim)?;
+        if used != bytes.len() {
+            return Err(Error::Invalid(format!("integrator state: {} trailing bytes", bytes.len() - used)));
+        }
+        Ok(state)
+    }
+
+    /// [`IntegratorState::decode`] of the front of `bytes`: the state and the number of bytes
+    /// it used (a caller's own data may follow).
+    pub fn decode_prefix(bytes: &[u8], dim: usize) -> Result<(Self, usize)> {
         let mut pos = 0usize;
         let mut take = |n: usize, what: &str| -> Result<&[u8]> {
             let end = pos.checked_add(n).filter(|&e| e <= bytes.len()).ok_or_else(|| {
@@ -152,19 +201,20 @@ impl IntegratorState {
         };
         let steps = list("step sizes", None, CACHE_SIZE)?;
         let (u, v, a) = (list("u", Some(dim), dim)?, list("v", Some(dim), dim)?, list("a", Some(dim), dim)?);
-        if pos != bytes.len() {
-            return Err(Error::Invalid(format!("integrator state: {} trailing bytes", bytes.len() - pos)));
-        }
-        Ok(IntegratorState {
-            time,
-            u,
-            v,
-            a,
-            inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
-            rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
-            mode,
-            steps,
-        })
+        let used = pos;
+        Ok((
+            IntegratorState {
+                time,
+                u,
+                v,
+                a,
+                inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
+                rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
+                mode,
+                steps,
+            },
+            used,
+        ))
     }
 }
 
@@ -338,6 +388,110 @@ impl<S: LinearSystem> Integrator<S> {
         self.sys.outputs(&self.state)
     }
 
+    /// The inputs change at the current time, from the values in effect to `inputs` (an input
+    /// set at a communication point, FMI Co-Simulation): the displacements are continuous, the
+    /// velocities jump by the impulse of the rate forces, M^-1 B delta (dampers whose far ends
+    /// jump), and the acceleration by the change of the forces,
+    /// M^-1 (f(inputs) - f(before) - C M^-1 B delta). Nothing changes if the inputs are the ones
+    /// in effect; successive jumps add up to the jump to the last value. On error (non-finite
+    /// inputs, or a jump out of the model's range) the state is left unchanged.
+    pub fn set_inputs(&mut self, inputs: &Inputs) -> Result<()> {
+        inputs.validate()?;
+        if *inputs != self.state.inputs {
+            self.sys.check_state(&self.state.u, inputs)?;
+            self.jump_to(inputs);
+        }
+        Ok(())
+    }
+
+    /// The jump of [`Integrator::set_inputs`] without the range check (a step checks its end).
+    fn jump_to(&mut self, inputs: &Inputs) {
+        let s = &mut self.state;
+        if *inputs != s.inputs {
+            self.sys.jump(s.mode, &s.inputs, inputs, &mut s.v, &mut s.a);
+            s.inputs = *inputs;
+        }
+    }
+
+    /// Sets the reported input rates at the current time (they enter the outputs, such as the
+    /// damper forces of a moving wheel centre, and the contact's open/closed decisions), for
+    /// example those of the path the next step will follow. The motion is not changed.
+    pub fn set_rates(&mut self, rates: &Inputs) -> Result<()> {
+        if rates.to_array().iter().any(|x| !x.is_finite()) {
+            return Err(Error::Invalid("an input rate is not finite".into()));
+        }
+        self.state.rates = *rates;
+        Ok(())
+    }
+
+    /// Advances by `h` seconds along `path`, the inputs over the step as functions of the time
+    /// from its start: first the jump to `path.value` ([`Integrator::set_inputs`], a no-op if
+    /// they are in effect already), then ceil(h / maxStep) equal steps to the path's values at
+    /// their ends. The rate forces act as their exact impulses B (input change) over each step;
+    /// the reported rates are the path's slope at the end of each step. On error the jump, if
+    /// any, stays (the inputs at the start are the path's; the steps check the state's range),
+    /// the rest of the state is unchanged.
+    pub fn advance_along(&mut self, h: f64, path: &InputPath) -> Result<()> {
+        self.check_step(h)?;
+        path.validate()?;
+        let at_end = path.at(h);
+        at_end.validate()?;
+        self.jump_to(&path.value);
+        self.advance_by(h, &|s, steps| {
+            let tau = h * (s as f64 / steps as f64);
+            if s == steps { (at_end, path.rate(h)) } else { (path.at(tau), path.rate(tau)) }
+        })
+    }
+
+    /// The number of sub-steps for a request of h seconds.
+    fn check_step(&self, h: f64) -> Result<usize> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Error::Invalid(format!("step h = {h} s must be finite and > 0")));
+        }
+        // A step within DT_MATCH of a multiple of maxStep counts as that multiple: a master's
+        // clock computes h as (k + 1) H - k H, which exceeds H by a few ulp of t (2e-12 of
+        // 1e-4 s at t = 1 s, as fmpy does), and must not split into two half steps.
+        let steps = ((h / self.max_step) * (1.0 - DT_MATCH)).ceil().max(1.0);
+        if steps > MAX_SUBSTEPS {
+            return Err(Error::Invalid(format!(
+                "step h = {h} s needs {steps:e} sub-steps of maxStep = {} s, more than the {MAX_SUBSTEPS:e} allowed in \
+                 one call (it would run for minutes): shorten the step or raise maxStep",
+                self.max_step
+            )));
+        }
+        Ok(steps as usize)
+    }
+
+    /// Takes the sub-steps of a request of h seconds; `point(j, steps)` gives the inputs at the
+    /// end of sub-step j (1-based) and the rates reported there.
+    fn advance_by(&mut self, h: f64, point: &dyn Fn(usize, usize) -> (Inputs, Inputs)) -> Result<()> {
+        let steps = self.check_step(h)?;
+        let dt = h / steps as f64;
+        let saved_rates = self.state.rates;
+        // A failed first step leaves the motion untouched; later ones roll back to this copy.
+        if steps > 1 {
+            self.backup.clone_from(&self.state);
+        } else {
+            self.backup.steps.clone_from(&self.state.steps);
+        }
+        let t0 = self.state.time;
+        for j in 1..=steps {
+            let (next, rates) = point(j, steps);
+            self.state.rates = rates;
+            if let Err(e) = self.step(dt, &next) {
+                if j > 1 {
+                    self.state.clone_from(&self.backup);
+                } else {
+                    self.state.steps.clone_from(&self.backup.steps);
+                }
+                self.state.rates = saved_rates;
+                return Err(e);
+            }
+        }
+        self.state.time = t0 + h;
+        Ok(())
+    }
+
     /// Advances by `h` seconds (any h > 0, down to the smallest positive double) to the new
     /// `inputs`.
     ///
@@ -352,44 +506,13 @@ impl<S: LinearSystem> Integrator<S> {
     /// overflow. The rates reported afterwards (outputs, contact decisions) are the mean over
     /// the last maxStep ([`Inputs::window_rate`]). On error the state is left unchanged.
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<()> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(Error::Invalid(format!("step h = {h} s must be finite and > 0")));
-        }
+        self.check_step(h)?;
         inputs.validate()?;
-        let steps = ((h / self.max_step) * (1.0 - 1e-12)).ceil().max(1.0);
-        if steps > MAX_SUBSTEPS {
-            return Err(Error::Invalid(format!(
-                "step h = {h} s needs {steps:e} sub-steps of maxStep = {} s, more than the {MAX_SUBSTEPS:e} allowed in \
-                 one call (it would run for minutes): shorten the step or raise maxStep",
-                self.max_step
-            )));
-        }
-        let steps = steps as usize;
-        let dt = h / steps as f64;
         let start = self.state.inputs;
-        let saved_rates = self.state.rates;
-        // A failed first step leaves the motion untouched; later ones roll back to this copy.
-        if steps > 1 {
-            self.backup.clone_from(&self.state);
-        } else {
-            self.backup.steps.clone_from(&self.state.steps);
-        }
-        self.state.rates = Inputs::window_rate(&Inputs::delta(&start, inputs), &saved_rates, h, self.max_step);
-        let t0 = self.state.time;
-        for j in 1..=steps {
-            let next = if j == steps { *inputs } else { Inputs::lerp(&start, inputs, j as f64 / steps as f64) };
-            if let Err(e) = self.step(dt, &next) {
-                if j > 1 {
-                    self.state.clone_from(&self.backup);
-                } else {
-                    self.state.steps.clone_from(&self.backup.steps);
-                }
-                self.state.rates = saved_rates;
-                return Err(e);
-            }
-        }
-        self.state.time = t0 + h;
-        Ok(())
+        let rates = Inputs::window_rate(&Inputs::delta(&start, inputs), &self.state.rates, h, self.max_step);
+        self.advance_by(h, &|j, steps| {
+            (if j == steps { *inputs } else { Inputs::lerp(&start, inputs, j as f64 / steps as f64) }, rates)
+        })
     }
 
     /// One step of size dt to the inputs `next` (rates as set in the state). A step that ends in

@@ -13,23 +13,30 @@
 //! is exact (no update divides by dt). The effective matrix is factorised once per step size (and
 //! configuration, e.g. a contact open or closed) and kept in a small cache, so a master
 //! alternating a few step sizes does not refactor. A request to advance by H is split into
-//! ceil(H / maxStep) equal steps; the inputs are interpolated linearly across H from their
-//! previous value to the new one, and the forces proportional to input rates (dampers) act as
-//! their exact impulses (see [`Integrator::advance`]).
+//! ceil(H / maxStep) equal steps. [`Integrator::advance`] interpolates the inputs linearly across
+//! H from their previous value to the new one (a signal known at every step's end);
+//! [`Integrator::advance_along`] follows an [`InputPath`] from the value at the step's start,
+//! after the jump to it ([`Integrator::set_inputs`]): the FMI timing, with the path from the
+//! derivatives a master gives or the extrapolation of [`InputSamples`]. The forces proportional
+//! to input rates (dampers) act as their exact impulses.
 
 pub mod block;
 mod coupled;
+mod harmonic;
 mod integrator;
 mod quarter_car;
 mod ring;
+mod sampled;
 
 use std::sync::Arc;
 
 pub use coupled::{CoupledOutputs, RingQuarterCar};
+pub use harmonic::{fit_harmonic, harmonic_response};
 // (`LinearSystem` and `Solve` are defined below.)
-pub use integrator::{FLUSH_BELOW, Integrator, IntegratorState, MAX_SUBSTEPS, Method};
+pub use integrator::{FLUSH_BELOW, InputPath, Integrator, IntegratorState, MAX_SUBSTEPS, Method};
 pub use quarter_car::{QuarterCar, QuarterCarOutputs, QuarterCarParams};
 pub use ring::{Contact, LinearRing, Outputs, Rayleigh};
+pub use sampled::{Extrapolation, Given, InputSamples};
 
 use crate::error::{Error, Result};
 
@@ -145,6 +152,34 @@ pub trait LinearSystem: Send + Sync + 'static {
     /// interval's length, so that no division by the step size is needed.
     fn velocity_impulse(&self, _mode: u8, _delta: &Inputs, _dv: &mut [f64]) -> bool {
         false
+    }
+    /// y += s C dv with dv the velocity jump of [`LinearSystem::velocity_impulse`] for `delta`
+    /// (the damping force of that jump); `false` with `y` untouched when there is none. The
+    /// default forms dv and multiplies by C; a system may do it in fewer operations.
+    fn impulse_damping_add(&self, mode: u8, delta: &Inputs, s: f64, y: &mut [f64]) -> bool {
+        let mut dv = vec![0.0; self.dim()];
+        if !self.velocity_impulse(mode, delta, &mut dv) {
+            return false;
+        }
+        self.damping_mul_add(mode, s, &dv, y);
+        true
+    }
+    /// The inputs jump from `from` to `to` at an instant: v += dv, the velocity jump of the
+    /// impulse ([`LinearSystem::velocity_impulse`]), and a += M^-1 (f(to) - f(from) - C dv), the
+    /// change of the balance. The default composes the other methods (with scratch vectors); a
+    /// system may do it in one pass.
+    fn jump(&self, mode: u8, from: &Inputs, to: &Inputs, v: &mut [f64], a: &mut [f64]) {
+        let n = self.dim();
+        let delta = Inputs::delta(from, to);
+        let mut df = vec![0.0; n];
+        self.forcing_add(mode, 1.0, to, &mut df);
+        self.forcing_add(mode, -1.0, from, &mut df);
+        let mut dv = vec![0.0; n];
+        if self.velocity_impulse(mode, &delta, &mut dv) {
+            self.impulse_damping_add(mode, &delta, -1.0, &mut df);
+            v.iter_mut().zip(&dv).for_each(|(x, d)| *x += d);
+        }
+        a.iter_mut().zip(&df).zip(self.mass()).for_each(|((x, d), m)| *x += d / m);
     }
     /// A factorisation of a M + b C + c K in configuration `mode`.
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>>;

@@ -154,6 +154,11 @@ pub struct LinearRing {
     /// hub_unit divided by the mass per unit length: the velocity jump per metre of a sidewall
     /// damper impulse per unit betaK.
     hub_unit_per_mass: [Vec<f64>; 2],
+    /// The damping forces (C + alphaM M + betaK K) of those velocity jumps (x, z), and of the
+    /// velocity jump of a unit upward impulse at the base node: what the jump of an input
+    /// changes in the balance, in O(n) (see `jump`).
+    c_hub_per_mass: [Vec<f64>; 2],
+    c_base_up_per_mass: Vec<f64>,
     /// Rows of the hub force map q -> force (x, z), N per unit q.
     pub(crate) g: [Vec<f64>; 2],
     /// The ring's rigid translation by 1 m in x and in z, as fields (d . u_R, d . u_theta, 0).
@@ -185,7 +190,8 @@ impl LinearRing {
         let bz = ring.base_force_vector(0.0, 1.0);
         let base_unit = [[bx[0], bx[1]], [bz[0], bz[1]]];
         let hub_unit = [ring.hub_displacement_force(1.0, 0.0), ring.hub_displacement_force(0.0, 1.0)];
-        let hub_unit_per_mass = hub_unit.clone().map(|h| h.iter().zip(&m_diag).map(|(f, m)| f / m).collect());
+        let hub_unit_per_mass =
+            hub_unit.clone().map(|h| h.iter().zip(&m_diag).map(|(f, m)| f / m).collect::<Vec<f64>>());
         let g = ring.hub_force_rows();
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         // The hub force of the spring ends moved by d (ring at rest) is
@@ -214,6 +220,16 @@ impl LinearRing {
         let r_dtheta = ring.params().R * ring.params().dtheta();
         let load = ring.params().F;
         let q_max = matrices.q_stationary.chunks_exact(DOF).fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs()));
+        let damped = |x: &[f64]| {
+            let mut y = vec![0.0; x.len()];
+            c_blocks.mul_add_vec(1.0, x, &mut y);
+            y
+        };
+        let c_hub_per_mass = [damped(&hub_unit_per_mass[0]), damped(&hub_unit_per_mass[1])];
+        let mut up_per_mass = vec![0.0; m_diag.len()];
+        up_per_mass[0] = base_unit[1][0] / m_diag[0];
+        up_per_mass[1] = base_unit[1][1] / m_diag[1];
+        let c_base_up_per_mass = damped(&up_per_mass);
         Ok(Self {
             matrices,
             rayleigh,
@@ -225,6 +241,8 @@ impl LinearRing {
             gyro_damped,
             base_unit,
             hub_unit_per_mass,
+            c_hub_per_mass,
+            c_base_up_per_mass,
             hub_unit,
             g,
             translation,
@@ -332,6 +350,43 @@ impl LinearSystem for LinearRing {
         true
     }
 
+    /// The jump in one pass over the unknowns: the sidewall springs' far ends moved by the
+    /// change of (hubX, hubZ) and their dampers' impulse, then the base node's share (base
+    /// force, contact spring and damper).
+    fn jump(&self, mode: u8, from: &Inputs, to: &Inputs, v: &mut [f64], a: &mut [f64]) {
+        let d = Inputs::delta(from, to);
+        let bk = self.rayleigh.beta_k;
+        let (ix, iz) = (bk * d.hub_x, bk * d.hub_z);
+        let road = self.contact.map_or(0.0, |c| c.input_impulse(mode, d.road_z));
+        let n = v.len();
+        let m = &self.m_diag[..n];
+        if d.hub_x != 0.0 || d.hub_z != 0.0 || road != 0.0 {
+            let (hx, hz) = (&self.hub_unit[0][..n], &self.hub_unit[1][..n]);
+            let (px, pz) = (&self.hub_unit_per_mass[0][..n], &self.hub_unit_per_mass[1][..n]);
+            let (cx, cz, cr) =
+                (&self.c_hub_per_mass[0][..n], &self.c_hub_per_mass[1][..n], &self.c_base_up_per_mass[..n]);
+            for i in 0..n {
+                v[i] += ix * px[i] + iz * pz[i];
+                a[i] += (d.hub_x * hx[i] + d.hub_z * hz[i] - (ix * cx[i] + iz * cz[i] + road * cr[i])) / m[i];
+            }
+        }
+        let (ux, up) = (self.base_unit[0], self.base_unit[1]);
+        let mut f = [d.base_fx * ux[0] + d.base_fz * up[0], d.base_fx * ux[1] + d.base_fz * up[1]];
+        if let Some(c) = self.contact {
+            let df = c.input_force(mode, self.load, to) - c.input_force(mode, self.load, from);
+            f = [f[0] + df * up[0], f[1] + df * up[1]];
+        }
+        // The road's impulse is upward at the base node; the contact damper (closed) acts on
+        // the radial velocity jump there, as in `damping_mul_add`.
+        let dv_road = [road * up[0] / m[0], road * up[1] / m[1]];
+        let dv0 = ix * self.hub_unit_per_mass[0][0] + iz * self.hub_unit_per_mass[1][0] + dv_road[0];
+        let (_, cc) = self.contact_terms(mode);
+        v[0] += dv_road[0];
+        v[1] += dv_road[1];
+        a[0] += (f[0] - cc * dv0) / m[0];
+        a[1] += f[1] / m[1];
+    }
+
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
         let keff = self.effective_matrix(mode, a, b, c);
         let ring = &self.matrices.ring;
@@ -413,6 +468,30 @@ impl LinearRing {
         let up = self.base_unit[1];
         y[0] += f * up[0];
         y[1] += f * up[1];
+    }
+
+    /// The time derivative of the hub force (x, z), N/s, in state `st` with the inputs' first
+    /// and second derivatives `rates`, `rates2`:
+    /// d/dt [g . (u + betaK v) - S (d + betaK d')] = g . (v + betaK a) - S (d' + betaK d''), with
+    /// the physical acceleration a = a_state + M^-1 B d' (the state's acceleration excludes the
+    /// rate forces, which act as impulses; see [`LinearSystem::velocity_impulse`]). Exact for
+    /// Newmark, whose state acceleration is the physical one; for generalised-alpha, a is the
+    /// algorithmic acceleration (second-order close).
+    pub fn hub_force_rate(&self, st: &IntegratorState, rates: &Inputs, rates2: &Inputs) -> [f64; 2] {
+        let bk = self.rayleigh.beta_k;
+        let n = st.u.len();
+        let mut a = st.a.clone();
+        let mut dv = vec![0.0; n];
+        if self.velocity_impulse(st.mode, rates, &mut dv) {
+            a.iter_mut().zip(&dv).for_each(|(x, d)| *x += d);
+        }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        let (r, r2) = (rates, rates2);
+        std::array::from_fn(|k| {
+            dot(&self.g[k], &st.v) + bk * dot(&self.g[k], &a)
+                - self.s_hub[k][0] * (r.hub_x + bk * r2.hub_x)
+                - self.s_hub[k][1] * (r.hub_z + bk * r2.hub_z)
+        })
     }
 
     /// The largest |u| or |w| of the deformation at any node (the vibration u without the rigid

@@ -251,32 +251,31 @@ class FmuFactory:
 
 
 # --------------------------------------------------------------------------------------------
-# Simulation loop with end-of-step inputs
+# Simulation loop with standard (FMI 2.0) input timing
 
 
-def run_end_of_step(
+def run_inputs(
     inst: Instance,
     h: float,
     n_steps: int,
     inputs: Mapping[str, Callable[[float], float]],
     outputs: Sequence[str] = ("hubFz",),
     t0: float = 0.0,
+    secants: bool = True,
 ) -> Tuple[np.ndarray, np.ndarray]:
     """Steps ``n_steps`` communication steps of ``h`` from ``t0``.
 
-    INPUT TIMING: the RingTire FMU takes the input values set before ``doStep(t, h)`` as the
-    values at the *end* of the step, t + h, and interpolates linearly from the previous values
-    during the step.  To reproduce a known signal s(t) exactly (up to its linear interpolation
-    between communication points), the master sets s(t + h) before stepping from t.  (fmpy's
-    ``simulate_fmu`` sets s(t) instead, which delays the signal by one communication step and
-    would make runs with different step sizes differ by a phase of 2*pi*f*h.)
+    INPUT TIMING (FMI 2.0): the value set before ``doStep(t, h)`` is the input at t.  With
+    ``secants`` the master also sets the derivative (s(t + h) - s(t)) / h, the secant to the next
+    communication point, with ``fmi2SetRealInputDerivatives``: the FMU then follows s linearly
+    between communication points, exactly as the library integrator driven by s does
+    (``Integrator::advance``); without, it continues s by its ``inputExtrapolation``.
     ``n_steps`` doStep calls cost ~10 us each in fmpy plus ~4 us per internal step.
 
-    The input values at t0 (the "previous values" of the first step) are whatever was set
-    before/at initialisation (start value 0).  Times are computed as t0 + k h (no
-    accumulation of round-off) and every step is passed the same h.  Returns the times
-    (n_steps + 1 points, including t0) and an array (n_steps + 1, len(outputs)) of the
-    outputs at those communication points.
+    Times are computed as t0 + k h (no accumulation of round-off) and every step is passed the
+    same h.  Returns the times (n_steps + 1 points, including t0) and an array
+    (n_steps + 1, len(outputs)) of the outputs at those communication points, read after the
+    inputs at that point were set (the last point: after the last step, with s(t_n) set).
     """
     slave = inst.slave
     in_vrs = [inst.vr[n] for n in inputs]
@@ -284,15 +283,20 @@ def run_end_of_step(
     out_vrs = [inst.vr[n] for n in outputs]
     times = t0 + h * np.arange(n_steps + 1)
     result = np.empty((n_steps + 1, len(out_vrs)))
-    result[0] = slave.getReal(out_vrs)
-    for k in range(n_steps):
+    for k in range(n_steps + 1):
         if in_vrs:
-            slave.setReal(in_vrs, [f(times[k + 1]) for f in funcs])
+            now = [f(times[k]) for f in funcs]
+            slave.setReal(in_vrs, now)
+        result[k] = slave.getReal(out_vrs)
+        if k == n_steps:
+            break
+        if in_vrs and secants:
+            slope = [(f(times[k + 1]) - x) / h for f, x in zip(funcs, now)]
+            slave.setRealInputDerivatives(in_vrs, [1] * len(in_vrs), slope)
         # The same h every step (not times[k+1] - times[k], which jitters by round-off): the
         # FMU caches its factorisation per internal step size, so a constant h keeps every
         # internal step bit-identical and runs reproducible.
         slave.doStep(times[k], h)
-        result[k + 1] = slave.getReal(out_vrs)
     return times, result
 
 

@@ -5,13 +5,10 @@ communication steps h = 1e-4 s and h = 1e-3 s; maxStep stays at its default 1e-4
 1e-3 s steps are split into 10 internal steps over which the FMU interpolates the input
 linearly.
 
-Why a custom FMU2Slave loop (``run_end_of_step``) and not ``simulate_fmu``: the FMU takes the
-inputs set before ``doStep(t, h)`` as the values at the end of the step (t + h).  fmpy's
-``simulate_fmu`` sets the input sampled at t, which the FMU then reaches at t + h: the
-excitation is delayed by one communication step, a phase lag of 360 f h = 0.72 deg at
-h = 1e-4 s but 7.2 deg at h = 1e-3 s, which by itself makes the two runs differ by
-2 sin(7.2 deg / 2) = 12.6 % of the amplitude.  Setting s(t + h) before stepping from t
-reproduces s(t) at every communication point for any h (test below demonstrates the lag).
+The master (``run_inputs``) sets the value s(t) before ``doStep(t, h)`` and the secant
+(s(t + h) - s(t)) / h as its derivative, so the FMU follows the sine linearly between
+communication points at either step; values-only masters and their phase are the subject of
+``test_input_timing.py``.
 """
 
 from __future__ import annotations
@@ -21,7 +18,7 @@ import math
 import numpy as np
 import pytest
 
-from ringtire_fmu import ALPHA_M, BETA_K, DAMPING, fit_sine, ringtire_frf, run_end_of_step
+from ringtire_fmu import ALPHA_M, BETA_K, DAMPING, fit_sine, ringtire_frf, run_inputs
 
 AMPLITUDE = 100.0  # N
 FREQUENCY = 20.0  # Hz
@@ -45,7 +42,7 @@ def runs(module_fmus, load):
     for h in (FINE, COARSE):
         inst = module_fmus.initialized(DAMPING, name=f"h={h}")
         assert inst.get("maxStep") == 1e-4  # the default internal step in both runs
-        t, y = run_end_of_step(inst, h, int(round(DURATION / h)), {"baseFz": signal}, ["hubFz"])
+        t, y = run_inputs(inst, h, int(round(DURATION / h)), {"baseFz": signal}, ["hubFz"])
         out[h] = (t, y[:, 0] - load)
     return out
 
@@ -107,27 +104,3 @@ def test_steady_state_amplitude_and_phase_match_frf_for_both_steps(runs, frf_20h
     for h in runs:
         assert abs(gains[h] - h_frf) <= 0.01 * abs(h_frf), "\n".join(lines)
         assert abs(gains[h]) == pytest.approx(frf_20hz["zz_abs"], rel=0.01)
-
-
-def test_inputs_set_at_start_of_step_arrive_one_step_late(module_fmus, load, runs):
-    """Documents INPUT TIMING: sampling the signal at the start of each step (as fmpy's
-    simulate_fmu does) delays the excitation by exactly one communication step."""
-    inst = module_fmus.initialized(DAMPING, name="start-of-step")
-    vr = inst.vr["baseFz"]
-    n = int(round(DURATION / COARSE))
-    t = COARSE * np.arange(n + 1)
-    y = np.empty(n + 1)
-    y[0] = inst.get("hubFz")
-    for k in range(n):
-        inst.slave.setReal([vr], [signal(t[k])])  # value at the START of the step
-        inst.slave.doStep(t[k], COARSE)
-        y[k + 1] = inst.get("hubFz")
-    steady = t >= STEADY_FROM - 1e-12
-    _, phase_late, _ = fit_sine(t[steady], y[steady] - load, FREQUENCY)
-    t_ref, y_ref = runs[COARSE]
-    _, phase_ref, _ = fit_sine(t_ref[steady], y_ref[steady], FREQUENCY)
-    # The delayed run lags the end-of-step run by 360 f h = 7.2 deg; the response is linear
-    # and time invariant, so the lag is exact up to the fit (residual ~1e-5 of the
-    # amplitude): bound 0.05 deg.
-    lag = phase_ref - phase_late
-    assert lag == pytest.approx(360.0 * FREQUENCY * COARSE, abs=0.05), f"lag {lag} deg"

@@ -1,18 +1,21 @@
 """Co-simulation of RingTire.fmu with QuarterCar.fmu (a quarter car on the rolling tyre).
 
 Two masters of ``python/ringtire_cosim.py`` -- fmpy ``FMU2Slave`` instances stepped in Python
-(Jacobi and Gauss-Seidel) and libcosim (``libcosimpy``, its fixed-step Jacobi algorithm) -- are
-checked against each other and against the monolithic reference ``ringtire coupled`` (the same
-ring and quarter car integrated as one system with the same trapezoidal rule and the same input
-convention), which differs from a co-simulation only by the coupling error.
+(Jacobi and Gauss-Seidel, values only or with input derivatives) and libcosim (``libcosimpy``,
+its fixed-step Jacobi algorithm) -- are checked against each other and against the monolithic
+reference ``ringtire coupled`` (the same ring and quarter car integrated as one system with the
+same trapezoidal rule, the road interpolated linearly), which differs from a co-simulation only
+by the coupling error.
 
-Every run keeps the FMUs' default light Rayleigh damping of the ring (alphaM = 10 1/s,
-betaK = 2e-5 s): the one-step coupling delay of a co-simulation acts as negative damping (see
-``test_the_coupling_delay_removes_wheel_hop_damping_at_first_order``), and the paper's undamped
-ring coupled to the quarter car grows unstable at 1e-4 s communication steps
-(``test_the_undamped_ring_is_unstable_in_jacobi_cosimulation``).
+Both FMUs take an input as its value at the communication point and continue it over the step
+by their default quadratic extrapolation (``inputExtrapolation`` = 3) or by the derivatives a
+master sets: the coupling error is then third order in the communication step (and 50x smaller
+at 1e-4 s than with held inputs, ``inputExtrapolation`` = 1, which is first order), and the
+paper's undamped ring coupled to the quarter car stays stable
+(``test_the_undamped_ring_is_stable_in_cosimulation``).  The other runs keep the FMUs' default
+light Rayleigh damping of the ring (alphaM = 10 1/s, betaK = 2e-5 s).
 
-Runtime: about 12 s on 2 cores (an fmpy step of both FMUs costs ~20 us, a libcosim step ~100 us;
+Runtime: about 15 s on 2 cores (an fmpy step of both FMUs costs ~20 us, a libcosim step ~100 us;
 the monolithic reference ~12 us).
 """
 
@@ -79,11 +82,16 @@ class Runs:
         return self._get(("mono", sc, h), lambda: rc.monolithic(sc, h))
 
     def master(self, sc: rc.Scenario, h: float, master: str) -> rc.History:
+        """`master`: libcosim, or an fmpy scheme (jacobi, gauss-seidel) with the suffix
+        ``+derivatives`` (input derivatives set) or ``-nofeed`` (tyre.hubFz read after its step,
+        as libcosim does)."""
         def make():
             road = self.road(sc, h)
             if master == "libcosim":
                 return rc.run_libcosim(sc, h, road=road)
-            return rc.run_fmpy(sc, h, scheme=master, road=road)
+            scheme = master.split("+")[0].removesuffix("-nofeed")
+            return rc.run_fmpy(sc, h, scheme=scheme, road=road, derivatives=master.endswith("+derivatives"),
+                               feedthrough=not master.endswith("-nofeed"))
 
         return self._get((master, sc, h), make)
 
@@ -94,6 +102,12 @@ def runs() -> Runs:
 
 
 MASTERS = ["jacobi", "gauss-seidel", "libcosim"]  # the first two: the fmpy master
+DERIVATIVE_MASTERS = ["jacobi+derivatives", "gauss-seidel+derivatives"]
+
+
+def held(sc: rc.Scenario) -> rc.Scenario:
+    """The scenario with both FMUs holding their inputs over a step (inputExtrapolation = 1)."""
+    return sc.with_(tyre={**sc.tyre, "inputExtrapolation": 1}, car={**sc.car, "inputExtrapolation": 1})
 
 
 def airborne_intervals(hist: rc.History) -> List[Tuple[float, float]]:
@@ -128,13 +142,13 @@ def test_libcosim_applies_an_override_to_the_next_step():
     """When a libcosim override takes effect, found by experiment.
 
     The road is a different random height every step (0.2 mm), so a one-step shift shows at
-    once.  libcosim, given road[k + 1] through the override manipulator after k ``step()`` calls
+    once.  libcosim, given road[k] through the override manipulator after k ``step()`` calls
     (before the first one too, which also initialises the execution), matches the fmpy Jacobi
-    master that sets road[k + 1 + shift] before doStep(t_k, h) to round-off for shift = 0 only,
-    not for -1 or +1.  So an override set between steps is put on the FMU right before its next
-    doStep(t_k, h) (and not during initialisation: the first step still starts from roadZ = 0),
-    i.e. it is the input value at t_k + h under the FMUs' input timing.  Measured deviations
-    (max over hubFz, hubZ, relative to the peak): 2e-13 for shift 0, 0.52 and 0.50 for -1, +1.
+    master without feedthrough (libcosim's exchange) that sets road[k + shift] before
+    doStep(t_k, h) to round-off for shift = 0 only, not for -1 or +1.  So an override set
+    between steps is put on the FMU right before its next doStep(t_k, h): the input value at
+    t_k under FMI timing.  Measured deviations (max over hubFz, hubZ, relative to the peak):
+    ~1e-13 for shift 0, > 0.3 for -1 and +1.
     """
     n = 300
     sc = BUMP.with_(duration=n * H)
@@ -144,10 +158,10 @@ def test_libcosim_applies_an_override_to_the_next_step():
     deviation = {}
     for shift in (-1, 0, 1):
         shifted = np.concatenate([[0.0], road[1 + shift : n + 1 + shift]])
-        fm = rc.run_fmpy(sc, H, road=shifted)
+        fm = rc.run_fmpy(sc, H, road=shifted, feedthrough=False)
         deviation[shift] = max(rc.relative_deviation(lc, fm, "hubFz", LOAD),
                                rc.relative_deviation(lc, fm, "hubZ"))
-    print(f"\nlibcosim vs fmpy Jacobi with road[k + 1 + shift] before step k: {deviation}")
+    print(f"\nlibcosim vs fmpy Jacobi (no feedthrough) with road[k + shift] before step k: {deviation}")
     assert deviation[0] < 1e-9, deviation
     assert deviation[-1] > 1e-2 and deviation[1] > 1e-2, deviation
 
@@ -175,10 +189,11 @@ def test_the_coupled_system_stays_at_static_equilibrium_at_rest(runs, master):
 
 
 def test_fmpy_and_libcosim_agree_on_the_bump(runs):
-    """Same exchange (Jacobi), same road samples at the same steps: the two masters agree to
-    1e-6 of the peaks over 3 s.  Measured ~1e-10 (libcosim passes the FMUs t and h computed
-    from integer nanoseconds, so h differs from 1e-4 in the last bits from step to step)."""
-    fm = runs.master(BUMP, H, "jacobi")
+    """Same exchange (Jacobi, tyre.hubFz read after the step), same road samples at the same
+    steps: the two masters agree to 1e-6 of the peaks over 3 s.  Measured ~1e-10 (libcosim
+    passes the FMUs t and h computed from integer nanoseconds, so h differs from 1e-4 in the
+    last bits from step to step)."""
+    fm = runs.master(BUMP, H, "jacobi-nofeed")
     lc = runs.master(BUMP, H, "libcosim")
     dev = {name: rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0)
            for name in ("hubFz", "bodyAcc", "hubZ", "bodyZ", "contactForce")}
@@ -187,13 +202,16 @@ def test_fmpy_and_libcosim_agree_on_the_bump(runs):
         assert d <= 1e-6, (name, d)
 
 
-@pytest.mark.parametrize("master", MASTERS)
-def test_bump_peaks_agree_with_the_monolithic_reference(runs, master):
-    """Peak |hubFz - load| and peak |bodyAcc| within 2 % of the monolithic system at 1e-4 s
-    communication steps.  Measured (reference 5780.0 N, 1.8954 m/s2): Jacobi (fmpy and
-    libcosim) +0.75 % / +0.47 %, Gauss-Seidel (fmpy) +0.37 % / +0.24 %.  2 % is the acceptance
-    limit: loose enough for the first-order coupling error at this step, tight enough to catch
-    a road set one step early or late or a wrong coupling sign (both give errors of several %)."""
+@pytest.mark.parametrize("master", MASTERS + DERIVATIVE_MASTERS)
+def test_bump_agrees_with_the_monolithic_reference(runs, master):
+    """The whole histories of hubFz and bodyAcc within 0.1 % of their peaks of the monolithic
+    system at 1e-4 s communication steps, and the peaks within 0.05 %.  Measured (reference
+    peaks 5780.05 N, 1.8954 m/s2; deviations of hubFz / bodyAcc): values only, Jacobi 0.043 % /
+    0.020 %, Gauss-Seidel 0.046 % / 0.022 %, libcosim 0.044 % / 0.025 %; with derivatives
+    0.0083 % / 0.0045 % (Jacobi) and 0.0042 % / 0.0055 % (Gauss-Seidel); peaks within 0.011 %.
+    Before the FMUs followed FMI timing (issue 12) the Jacobi error was 2.6 % of the peak over
+    the history and 0.75 % on it; holding the inputs gives 2.4 % / 3.5 % (see the next test), so
+    0.1 % catches a lost extrapolation, a road set one step early or late or a wrong sign."""
     hist = runs.master(BUMP_SHORT, H, master)
     mono, summary = runs.monolithic(BUMP_SHORT, H)
     # History.summary computes the peaks as `ringtire coupled --json` does.
@@ -201,30 +219,36 @@ def test_bump_peaks_agree_with_the_monolithic_reference(runs, master):
     for key in ("peak_dynamic_hub_fz_n", "peak_body_acc_m_per_s2", "min_contact_force_n"):
         assert ref[key] == pytest.approx(summary[key], rel=1e-12), key
     err = rc.peak_errors(hist, mono, LOAD)
-    got = hist.summary(LOAD)
-    print(f"\n{master}: peaks {got['peak_dynamic_hub_fz_n']:.2f} N, "
-          f"{got['peak_body_acc_m_per_s2']:.4f} m/s2; errors vs monolithic at h = {H}: "
-          f"hubFz {err['hubFz']:+.3%}, bodyAcc {err['bodyAcc']:+.3%}")
-    assert abs(err["hubFz"]) <= 0.02
-    assert abs(err["bodyAcc"]) <= 0.02
-
-
-@pytest.mark.parametrize("scheme", ["jacobi", "gauss-seidel"])
-def test_the_coupling_error_falls_at_first_order_with_the_step(runs, scheme):
-    """Halving the communication step (1e-4 -> 5e-5 s) halves the peak errors: the coupling
-    lags by one step (first order).  Each co-simulation is compared with the monolithic run at
-    its own step, so the integrator's own (second-order, much smaller) error cancels.  Measured:
-    Jacobi 0.753 % -> 0.376 % (hubFz), 0.474 % -> 0.238 % (bodyAcc), ratio 0.50;
-    Gauss-Seidel 0.372 % -> 0.193 %, 0.238 % -> 0.125 %.  Asserted: ratio in [0.35, 0.65]."""
-    errors = {}
-    for h in (H, H / 2):
-        mono, _ = runs.monolithic(BUMP_SHORT, h)
-        errors[h] = rc.peak_errors(runs.master(BUMP_SHORT, h, scheme), mono, LOAD)
-    print(f"\n{scheme}: peak errors vs monolithic; " + "; ".join(
-        f"h = {h:g}: hubFz {e['hubFz']:+.3%}, bodyAcc {e['bodyAcc']:+.3%}" for h, e in errors.items()))
+    dev = {"hubFz": rc.relative_deviation(hist, mono, "hubFz", LOAD), "bodyAcc": rc.relative_deviation(hist, mono, "bodyAcc")}
+    print(f"\n{master}: errors vs monolithic at h = {H}: peaks hubFz {err['hubFz']:+.4%}, bodyAcc "
+          f"{err['bodyAcc']:+.4%}; histories {dev['hubFz']:.4%}, {dev['bodyAcc']:.4%} of the peaks")
     for key in ("hubFz", "bodyAcc"):
-        ratio = abs(errors[H / 2][key]) / abs(errors[H][key])
-        assert 0.35 <= ratio <= 0.65, (key, errors)
+        assert abs(err[key]) <= 5e-4, (key, err)
+        assert dev[key] <= 1e-3, (key, dev)
+
+
+@pytest.mark.parametrize("master", ["jacobi", "gauss-seidel", "jacobi+derivatives", "gauss-seidel+derivatives", "held jacobi"])
+def test_the_order_of_the_coupling_error(runs, master):
+    """Halving the communication step (1e-4 -> 5e-5 s): the deviation from the monolithic run
+    at the same step (so the integrator's own error cancels) falls by 1/8 with the quadratic
+    extrapolation or with input derivatives (third order: both follow the inputs to O(h^3)),
+    by 1/2 with held inputs (first order: the sample-and-hold delay h / 2).  Measured ratios
+    (hubFz, bodyAcc): Jacobi 0.130, 0.126; Gauss-Seidel 0.130, 0.126; with derivatives 0.124,
+    0.128 and 0.125, 0.127; held (Jacobi) 0.566, 0.487.  Asserted: [0.10, 0.16] and [0.35, 0.65]."""
+    held_inputs = master.startswith("held ")
+    sc = held(BUMP_SHORT) if held_inputs else BUMP_SHORT
+    name = master.removeprefix("held ")
+    dev = {}
+    for h in (H, H / 2):
+        mono, _ = runs.monolithic(sc, h)
+        hist = runs.master(sc, h, name)
+        dev[h] = (rc.relative_deviation(hist, mono, "hubFz", LOAD), rc.relative_deviation(hist, mono, "bodyAcc"))
+    ratios = [b / a for a, b in zip(dev[H], dev[H / 2])]
+    print(f"\n{master}: deviations at h = 1e-4: {dev[H][0]:.4%}, {dev[H][1]:.4%}; at 5e-5: "
+          f"{dev[H / 2][0]:.4%}, {dev[H / 2][1]:.4%}; ratios {ratios[0]:.3f}, {ratios[1]:.3f}")
+    lo, hi = (0.35, 0.65) if held_inputs else (0.10, 0.16)
+    for r in ratios:
+        assert lo <= r <= hi, ratios
 
 
 # ------------------------------------------------------------------------------------------------
@@ -249,12 +273,12 @@ def test_the_mode_estimator_recovers_the_monolithic_eigenvalues(runs):
 @pytest.mark.parametrize("master", MASTERS)
 def test_coupled_modes_from_the_cosimulation_match_the_eigenvalues(runs, master):
     """Body and wheel-hop modes estimated from the co-simulated free response after the bump
-    are within 5 % (frequency |lambda| / 2 pi) of the monolithic system's eigenvalues.
-    Measured at h = 1e-4: body 1.37347 Hz vs 1.37343 Hz (+0.003 %), wheel hop 17.652 Hz vs
-    17.655 Hz (-0.02 %) for Jacobi (fmpy = libcosim); Gauss-Seidel -0.003 % / -0.01 %.
-    Damping ratios (reported, loosely asserted at 20 %): body 0.2611 vs 0.2611; wheel hop
-    0.1021 (Jacobi) and 0.1074 (Gauss-Seidel) vs 0.1126 -- the coupling delay removes damping,
-    see the next test."""
+    match the monolithic system's eigenvalues: frequency |lambda| / 2 pi within 1e-4, damping
+    ratio within 1e-3 (the estimator itself recovers the monolithic eigenvalues within 1e-5 and
+    3e-5, previous test).  Measured at h = 1e-4: body 1.37343 Hz, 0.2611 in every master
+    (-0.0000 %); wheel hop 17.6546 Hz vs 17.6547 Hz (-0.001 %), damping 0.1126 vs 0.1126.
+    Before issue 12 (the FMUs saw their inputs one step late) the wheel hop came out at
+    -0.02 % and its damping ratio at 0.1021 (-9.3 %) with Jacobi."""
     hist = runs.master(BUMP, H, master)
     _, summary = runs.monolithic(BUMP, H)
     for label, est, ref in zip(("body", "wheel hop"), rc.body_and_wheel_hop_modes(hist, T_FREE),
@@ -263,51 +287,51 @@ def test_coupled_modes_from_the_cosimulation_match_the_eigenvalues(runs, master)
               f" {est.frequency_hz / ref['frequency_hz'] - 1:+.4%}), damping ratio "
               f"{est.damping_ratio:.4f} (eigenvalue {ref['damping_ratio']:.4f}, "
               f"{est.damping_ratio / ref['damping_ratio'] - 1:+.2%})", end="")
-        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=0.05), label
-        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=0.20), label
+        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=1e-4), label
+        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=1e-3), label
 
 
-def test_the_coupling_delay_removes_wheel_hop_damping_at_first_order(runs):
-    """Why the ring needs its light damping in co-simulation: with Jacobi coupling the tyre
-    sees the wheel centre one step late, which acts as a negative damping proportional to h.
-    Measured wheel-hop damping ratio (eigenvalue 0.1126): 0.1021 at h = 1e-4 (-9.3 %) and
-    0.1074 at 5e-5 (-4.6 %), the frequency stays within 0.02 %.  With the ring undamped
-    (alphaM = betaK = 0) its lightly damped modes lose more than they have and the coupled run
-    grows unstable at 1e-4 s."""
+def test_the_wheel_hop_damping_is_that_of_the_coupled_system(runs):
+    """The coupling adds no damping of its own: the wheel-hop damping ratio of the Jacobi
+    co-simulation (values only) is that of the eigenvalue within 1e-4 (measured -3.7e-5 at
+    1e-4 s, -7e-6 at 5e-5 s).  With held inputs it is +7.4 % at 1e-4 s (-0.3 % at 5e-5 s)."""
     _, summary = runs.monolithic(BUMP_SHORT, H)
     zeta = summary["modes"][1]["damping_ratio"]
-    loss = {}
     for h in (H, H / 2):
         hist = runs.master(BUMP_SHORT, h, "jacobi")
         hop = rc.estimate_mode(hist.time, hist.hubZ, (5.0, 60.0), T_FREE, T_FREE + 0.4, 5e-4)
-        loss[h] = hop.damping_ratio / zeta - 1.0
-    print(f"\nwheel-hop damping ratio error (Jacobi): {loss}")
-    assert loss[H] < 0 and loss[H / 2] < 0
-    assert 0.35 <= loss[H / 2] / loss[H] <= 0.65
+        print(f"\nh = {h:g}: wheel-hop damping ratio {hop.damping_ratio:.6f} vs eigenvalue {zeta:.6f} "
+              f"({hop.damping_ratio / zeta - 1:+.2e})")
+        assert abs(hop.damping_ratio / zeta - 1) <= 1e-4
 
 
-def test_the_undamped_ring_is_unstable_in_jacobi_cosimulation(runs):
-    """The reason for the default damping in every other test: with alphaM = betaK = 0 the
-    Jacobi co-simulation at 1e-4 s grows (measured: the peak dynamic hubFz per 0.1 s window
-    doubles every 0.1 s, 2.9 kN in 0.1-0.2 s to 27 kN in 0.4-0.5 s; the FMU stops at 0.9 s
-    when a node moves more than R/2), while the undamped monolithic system decays (1.45 kN ->
-    0.61 kN) and so does the damped co-simulation (0.98 kN -> 0.025 kN)."""
+def envelope(hist: rc.History, a: float, b: float) -> float:
+    m = (hist.time >= a) & (hist.time < b)
+    return float(np.max(np.abs(hist.hubFz[m] - LOAD)))
+
+
+@pytest.mark.parametrize("master", MASTERS)
+def test_the_undamped_ring_is_stable_in_cosimulation(runs, master):
+    """The paper's undamped ring (alphaM = betaK = 0) on the quarter car: the co-simulation at
+    1e-4 s decays like the monolithic system (peak dynamic hubFz 0.4-0.5 s over 0.1-0.2 s: 0.42
+    monolithic; measured 0.41 Jacobi, 0.41 Gauss-Seidel, 0.41 libcosim) and stays within 1 % of
+    its peak of it over the whole run (measured 0.43 %, 0.23 %, 0.45 %).  With held inputs
+    the Jacobi run grows instead (x2.3 over the same windows; before issue 12 the FMUs saw their
+    inputs one step late and the Jacobi run stopped at 0.9 s with a node beyond R/2)."""
     undamped = BUMP_SHORT.with_(tyre={**TYRE, "alphaM": 0.0, "betaK": 0.0})
-
-    def envelope(hist, a, b):
-        m = (hist.time >= a) & (hist.time < b)
-        return float(np.max(np.abs(hist.hubFz[m] - LOAD)))
-
-    cosim = runs.master(undamped, H, "jacobi")
+    cosim = runs.master(undamped, H, master)
     mono, _ = runs.monolithic(undamped, H)
-    damped = runs.master(BUMP_SHORT, H, "jacobi")
-    growth = envelope(cosim, 0.4, 0.5) / envelope(cosim, 0.1, 0.2)
-    print(f"\nundamped Jacobi growth 0.1-0.2 s -> 0.4-0.5 s: x{growth:.1f}; monolithic "
-          f"x{envelope(mono, 0.4, 0.5) / envelope(mono, 0.1, 0.2):.2f}; damped "
-          f"x{envelope(damped, 0.4, 0.5) / envelope(damped, 0.1, 0.2):.3f}")
-    assert growth > 4.0
-    assert envelope(mono, 0.4, 0.5) < envelope(mono, 0.1, 0.2)
-    assert envelope(damped, 0.4, 0.5) < 0.1 * envelope(damped, 0.1, 0.2)
+    ratio, ref = envelope(cosim, 0.4, 0.5) / envelope(cosim, 0.1, 0.2), envelope(mono, 0.4, 0.5) / envelope(mono, 0.1, 0.2)
+    dev = rc.relative_deviation(cosim, mono, "hubFz", LOAD)
+    print(f"\nundamped {master}: envelope 0.1-0.2 s -> 0.4-0.5 s x{ratio:.3f} (monolithic x{ref:.3f}); "
+          f"deviation {dev:.3%} of the peak")
+    assert ratio < 1.0 and abs(ratio - ref) <= 0.05
+    assert dev <= 0.01
+    if master == "jacobi":
+        held_run = runs.master(held(undamped), H, "jacobi")
+        growth = envelope(held_run, 0.4, 0.5) / envelope(held_run, 0.1, 0.2)
+        print(f"held inputs: x{growth:.2f}")
+        assert growth > 1.5
 
 
 # ------------------------------------------------------------------------------------------------
@@ -321,10 +345,11 @@ def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
     * contactForce is never negative, and it is *exactly* zero while airborne, over contiguous
       intervals of samples (as many as in the monolithic run: 2; no chatter in and out of
       contact), each longer than 5 ms;
-    * the first lift-off starts within 2 steps of the monolithic one (measured: same sample,
-      42.5 ms) and ends within 1 ms of it (82.4 vs 82.0 ms);
+    * the first lift-off starts and ends within 2 steps of the monolithic one (measured: 42.4
+      vs 42.5 ms, 82.0 ms both; before issue 12 it ended 0.4 ms late);
     * the total airborne time (zero-force samples times h, as ``ringtire coupled``) is within
-      10 % of the monolithic 50.5 ms (measured 53.6 ms, +6.1 %, Jacobi; Gauss-Seidel closer);
+      1 % of the monolithic 50.5 ms (measured 50.6 ms, one sample, in every master; +6.1 %
+      before issue 12);
     * the run goes on after touchdown: finite states, back in contact for the last 0.5 s,
       contact force within 1 % of the load and the wheel centre within 0.1 mm of its
       equilibrium at the end (1 s).
@@ -345,8 +370,8 @@ def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
         assert np.all(hist.contactForce[inside] == 0.0)
     (a, b), (ra, rb) = intervals[0], ref_intervals[0]
     assert abs(a - ra) <= 2 * H
-    assert abs(b - rb) <= 1e-3
-    assert hist.airborne_time() == pytest.approx(summary["airborne_time_s"], rel=0.10)
+    assert abs(b - rb) <= 2 * H
+    assert hist.airborne_time() == pytest.approx(summary["airborne_time_s"], rel=0.01)
     tail = hist.time >= LIFT_OFF.duration - 0.5
     assert np.all(hist.contactForce[tail] > 0.0)
     assert hist.contactForce[-1] == pytest.approx(LOAD, rel=0.01)
@@ -354,10 +379,11 @@ def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
 
 
 def test_lift_off_is_the_same_in_both_masters_and_converges(runs):
-    """The unilateral contact does not break the agreement of the masters (measured 4e-13 of
-    the peaks), and the airborne-time error falls with the step: Jacobi +6.1 % at 1e-4 s,
-    +3.3 % at 5e-5 s (monolithic 50.5 / 50.6 ms)."""
-    fm = runs.master(LIFT_OFF, H, "jacobi")
+    """The unilateral contact does not break the agreement of the masters with the same
+    exchange (libcosim and fmpy Jacobi without feedthrough; measured 4e-13 of the peaks), and
+    the airborne-time error falls with the step: Jacobi +0.2 % (one sample) at 1e-4 s, 0 at
+    5e-5 s (monolithic 50.5 / 50.6 ms; +6.1 % and +3.3 % before issue 12)."""
+    fm = runs.master(LIFT_OFF, H, "jacobi-nofeed")
     lc = runs.master(LIFT_OFF, H, "libcosim")
     for name in ("hubFz", "contactForce", "hubZ", "bodyAcc"):
         assert rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0) <= 1e-6
@@ -367,7 +393,7 @@ def test_lift_off_is_the_same_in_both_masters_and_converges(runs):
         _, summary = runs.monolithic(LIFT_OFF, h)
         err[h] = runs.master(LIFT_OFF, h, "jacobi").airborne_time() / summary["airborne_time_s"] - 1
     print(f"\nairborne-time error (Jacobi): {err}")
-    assert abs(err[H / 2]) < abs(err[H])
+    assert abs(err[H / 2]) < abs(err[H]) and abs(err[H]) <= 0.01
 
 
 # ------------------------------------------------------------------------------------------------

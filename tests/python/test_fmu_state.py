@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from ringtire_fmu import DAMPING, expect_fmi_error, run_end_of_step
+from ringtire_fmu import DAMPING, expect_fmi_error, run_inputs
 
 H = 1e-3
 OUTPUTS = ["hubFz", "hubFx", "baseU", "baseW", "energy"]
@@ -28,7 +28,7 @@ INPUTS = {"baseFz": forcing, "hubZ": hub_motion, "baseFx": lambda t: 20.0 * math
 
 
 def advance(inst, t0, n, h=H):
-    return run_end_of_step(inst, h, n, INPUTS, OUTPUTS, t0=t0)[1]
+    return run_inputs(inst, h, n, INPUTS, OUTPUTS, t0=t0)[1]
 
 
 @pytest.fixture
@@ -59,6 +59,29 @@ def test_get_and_set_state_reproduce_the_run_bit_for_bit(mid_run):
     # A state can be set more than once.
     inst.slave.setFMUstate(state)
     assert np.array_equal(advance(inst, t0, 30), first)
+
+
+def test_values_only_runs_resume_with_their_extrapolation_history(fmus):
+    """Without derivatives the FMU extrapolates each input from its values at the previous
+    communication points (quadratic: the last two): a copied or serialized FMU state carries
+    them, so that a values-only run resumes bit for bit, in the same or another instance."""
+    def run(inst, t0, n):
+        return run_inputs(inst, H, n, INPUTS, OUTPUTS, t0=t0, secants=False)[1]
+
+    inst = fmus.initialized(DAMPING, name="values")
+    run(inst, 0.0, 20)
+    state = inst.slave.getFMUstate()
+    blob = inst.slave.serializeFMUstate(state)
+    first = run(inst, 20 * H, 30)
+    assert np.ptp(first[:, 0]) > 50.0
+    inst.slave.setFMUstate(state)
+    assert np.array_equal(run(inst, 20 * H, 30), first)
+    other = fmus.initialized(DAMPING, name="values-other")
+    restored = other.slave.deSerializeFMUstate(blob)
+    other.slave.setFMUstate(restored)
+    assert np.array_equal(run(other, 20 * H, 30), first)
+    other.slave.freeFMUstate(restored)
+    inst.slave.freeFMUstate(state)
 
 
 def test_serialized_state_reproduces_the_run_bit_for_bit(mid_run, fmus):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ringtire_fmu import DAMPING, run_end_of_step
+from ringtire_fmu import DAMPING, run_inputs
 
 H = 1e-4
 DURATION = 0.5  # s
@@ -30,7 +30,7 @@ def translations(module_fmus):
     for name in ("hubZ", "hubX"):
         inst = module_fmus.initialized(DAMPING, name=name)
         static = inst.get_reals(["staticBaseU", "staticBaseW"])
-        _, y = run_end_of_step(
+        _, y = run_inputs(
             inst, H, N_STEPS, {name: ramp}, ["hubFz", "hubFx", "baseU", "baseW", "energy"]
         )
         out[name] = (static, y)
@@ -80,7 +80,7 @@ def pulse_runs(module_fmus):
     undamped = {"alphaM": 0.0, "betaK": 0.0}
     for label, params in {"newmark": undamped, "generalised-alpha": {"integrator": 2, **undamped}}.items():
         inst = module_fmus.initialized(params, name=label)
-        t, y = run_end_of_step(
+        t, y = run_inputs(
             inst, H, 2000, {"baseFz": lambda t: 100.0 if t <= 2e-3 + 1e-12 else 0.0}, ["energy"]
         )
         free = t >= 2e-3 + H  # the input is zero over every step from here on

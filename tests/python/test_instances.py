@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ringtire_fmu import DAMPING, expect_fmi_error, run_end_of_step
+from ringtire_fmu import DAMPING, expect_fmi_error, run_inputs
 
 H = 1e-3
 N_STEPS = 100
@@ -34,7 +34,9 @@ def test_resting_instance_stays_exactly_at_rest_while_another_is_driven(fmus, lo
     y_rest = np.empty((N_STEPS, len(OUTPUTS)))
     for k in range(N_STEPS):  # interleaved: driven step, resting step, driven step, ...
         t = k * H
-        driven.slave.setReal([vr_fz], [sine((k + 1) * H)])  # as run_end_of_step computes it
+        # As run_inputs does it: the value at t and the secant to t + H.
+        driven.slave.setReal([vr_fz], [sine(t)])
+        driven.slave.setRealInputDerivatives([vr_fz], [1], [(sine((k + 1) * H) - sine(t)) / H])
         driven.slave.doStep(t, H)
         resting.slave.doStep(t, H)
         y_driven[k] = driven.slave.getReal(out_vrs)
@@ -56,7 +58,7 @@ def test_resting_instance_stays_exactly_at_rest_while_another_is_driven(fmus, lo
     driven.free()
     resting.free()
     alone = fmus.initialized(DAMPING, name="alone")
-    _, y_alone = run_end_of_step(alone, H, N_STEPS, {"baseFz": sine}, OUTPUTS)
+    _, y_alone = run_inputs(alone, H, N_STEPS, {"baseFz": sine}, OUTPUTS)
     assert np.array_equal(y_alone[1:], y_driven)
 
 

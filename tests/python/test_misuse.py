@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import fmi2CoSimulation, fmi2Error, fmi2OK
 
-from ringtire_fmu import Instance, LogCapture, expect_fmi_error, run_end_of_step
+from ringtire_fmu import Instance, LogCapture, expect_fmi_error, run_inputs
 
 H = 1e-3
 N_STEPS = 5
@@ -30,7 +30,7 @@ def normal_run(inst):
     """setupExperiment, initialisation with start values, 5 steps of a 100 N base step."""
     inst.initialize()
     calculated = inst.get_reals(["staticHubFz", "staticBaseU", "verticalStiffness"])
-    _, y = run_end_of_step(inst, H, N_STEPS, {"baseFz": lambda t: 100.0}, OUTPUTS)
+    _, y = run_inputs(inst, H, N_STEPS, {"baseFz": lambda t: 100.0}, OUTPUTS)
     return calculated, y
 
 
@@ -376,4 +376,35 @@ def test_unconvergeable_load_fails_initialisation_with_diagnostics(fmus, referen
     assert math.isfinite(float(residual.group(1))), message
     # Doing anything but Get*/Reset/Free is refused now.
     expect_fmi_error(lambda: inst.slave.doStep(0.0, H))
+    assert_recovers(inst, reference, load)
+
+
+# ------------------------------------------------------------------------------------------
+# Input and output derivatives (canInterpolateInputs, maxOutputDerivativeOrder = 1)
+
+DERIVATIVE_MISUSE = {
+    "input derivative of a parameter": (lambda i: i.slave.setRealInputDerivatives([i.vr["load"]], [1], [1.0]),
+                                        "fmi2SetRealInputDerivatives", "load", "not a continuous Real input"),
+    "input derivative of an output": (lambda i: i.slave.setRealInputDerivatives([i.vr["hubFz"]], [1], [1.0]),
+                                      "fmi2SetRealInputDerivatives", "hubFz", "not a continuous Real input"),
+    "input derivative of order 0": (lambda i: i.slave.setRealInputDerivatives([i.vr["baseFz"]], [0], [1.0]),
+                                    "fmi2SetRealInputDerivatives", "order 0", ">= 1"),
+    "NaN input derivative": (lambda i: i.slave.setRealInputDerivatives([i.vr["baseFz"]], [1], [math.nan]),
+                             "fmi2SetRealInputDerivatives", "baseFz", "not finite"),
+    "output derivative of order 2": (lambda i: i.slave.getRealOutputDerivatives([i.vr["hubFz"]], [2]),
+                                     "fmi2GetRealOutputDerivatives", "hubFz", "[1, 1]"),
+    "output derivative of an input": (lambda i: i.slave.getRealOutputDerivatives([i.vr["baseFz"]], [1]),
+                                      "fmi2GetRealOutputDerivatives", "baseFz", "not an output"),
+    "output derivative the model does not give": (lambda i: i.slave.getRealOutputDerivatives([i.vr["energy"]], [1]),
+                                                  "fmi2GetRealOutputDerivatives", "hubFx, hubFz, baseU and baseW"),
+}
+
+
+@pytest.mark.parametrize("case", list(DERIVATIVE_MISUSE))
+def test_derivative_misuse_is_refused_by_name(fmus, reference, load, case):
+    call, function, *fragments = DERIVATIVE_MISUSE[case]
+    inst = fmus.new(case.replace(" ", "-"), logging_on=True)
+    inst.initialize()
+    expect_fmi_error(lambda: call(inst))
+    assert_logged(inst, function, *fragments)
     assert_recovers(inst, reference, load)

@@ -1,7 +1,8 @@
 """Step response of the hub force: its spectrum shows the ring's vertical modes.
 
-A step of F = 100 N in baseFz (from t = 0 on; the FMU ramps it linearly over the first
-communication step because the input at t = 0 is the start value 0) is applied to the lightly
+A step of F = 100 N in baseFz (0 at t = 0 and F from t = h on, which the master hands the FMU
+as the value 0 at t = 0 with the secant F / h: a linear ramp over the first communication step,
+an effective step at t = h / 2) is applied to the lightly
 damped tyre (alphaM = 10 1/s, betaK = 2e-5 s) for T = 1 s with communication and internal steps
 of 1e-4 s (10^4 steps, ~0.15 s of run time).
 
@@ -20,7 +21,7 @@ import math
 import numpy as np
 import pytest
 
-from ringtire_fmu import DAMPING, ALPHA_M, BETA_K, local_maxima, ringtire_frf, run_end_of_step
+from ringtire_fmu import DAMPING, ALPHA_M, BETA_K, local_maxima, ringtire_frf, run_inputs
 
 STEP_FORCE = 100.0  # N
 H = 1e-4  # s, communication step = maxStep (default)
@@ -50,8 +51,8 @@ def step_run(module_fmus):
             inst.get_reals(["staticBaseU", "verticalStiffness"]),
         )
     )
-    t, y = run_end_of_step(
-        inst, H, N_STEPS, {"baseFz": lambda _t: STEP_FORCE}, ["hubFz", "baseU", "energy"]
+    t, y = run_inputs(
+        inst, H, N_STEPS, {"baseFz": lambda t: STEP_FORCE if t > 0.0 else 0.0}, ["hubFz", "baseU", "energy"]
     )
     return t, y, static
 
@@ -94,7 +95,7 @@ def test_step_response_settles_at_the_static_solution(step_run, load):
 def test_longitudinal_step_settles_at_longitudinal_stiffness(module_fmus, load):
     inst = module_fmus.initialized(DAMPING, name="step-x")
     k_x, w0 = inst.get_reals(["longitudinalStiffness", "staticBaseW"])
-    _, y = run_end_of_step(
+    _, y = run_inputs(
         inst, H, N_STEPS, {"baseFx": lambda _t: STEP_FORCE}, ["hubFx", "baseW", "hubFz"]
     )
     hub_fx, base_w, hub_fz = y[-1]

@@ -2,9 +2,10 @@
 
 OMSimulator's floating-point clock (t += h, then a last step to the stop time) ends runs with a
 step of 5.7e-15 to 9.4e-14 s.  Both FMUs must take any h > 0 calmly: a tiny step with no input
-change changes nothing (the time stepping is exact as h -> 0), and an input change within a
-tiny step acts physically (a wheel-centre jump is the impulse of the sidewall dampers, a force
-change has no impulse).
+change changes nothing (the time stepping is exact as h -> 0), and an input set at a
+communication point acts there (FMI timing: a wheel-centre jump is the impulse of the sidewall
+dampers, a force change has none), whatever the length of the step that follows; the input
+extrapolation does not count a vanishing step as an interval of its own.
 
 The scenario of the issue: default parameters, 400 steps of 1e-4 s (baseFz = 100 N from step
 100), optionally an input change, one tiny step, then 200 steps of 1e-4 s; compared with the run
@@ -86,17 +87,19 @@ def test_a_tiny_step_changes_nothing_in_ringtire(tiny):
 
 
 @pytest.mark.parametrize("tiny", TINY)
-def test_a_hub_jump_within_a_tiny_step_acts_as_on_a_regular_step(tiny):
+def test_a_hub_jump_before_a_tiny_step_acts_as_before_a_regular_step(tiny):
     base = {"baseFz": 100.0}
     jump = {"hubZ": 1e-6}
-    ramped = _scenario(rc.RINGTIRE_FMU, base, jump, None, ["hubFz"])
+    regular = _scenario(rc.RINGTIRE_FMU, base, jump, None, ["hubFz"])
     run = _scenario(rc.RINGTIRE_FMU, base, jump, tiny, ["hubFz"])
-    change = np.max(np.abs(run - ramped)) / LOAD
-    print(f"1 um hubZ jump in a {tiny:g} s step: hubFz differs by {change:.2e} of the load from the jump "
-          "ramped over the next 1e-4 s step")
-    # The jump arrives half a step earlier than when ramped over the next step; the spring force
-    # it changes is pi R (kR + ktheta) * 1 um = 4.2 N (1.7e-3 of the load).
-    assert change < 1e-3
+    change = np.max(np.abs(run - regular)) / LOAD
+    print(f"1 um hubZ jump, then a {tiny:g} s step: hubFz differs by {change:.2e} of the load from the jump "
+          "followed by a regular step")
+    # The jump acts where it is set (the sidewall springs' force pi R (kR + ktheta) * 1 um =
+    # 4.2 N = 1.7e-3 of the load, and the dampers' impulse) in both runs, and the extrapolation
+    # of the next steps is the same: what remains is the time shift by `tiny` (< 1e-10 of the
+    # load) and round-off.
+    assert change < 1e-9
 
 
 @pytest.mark.parametrize("tiny", TINY)
@@ -148,8 +151,9 @@ def test_the_omsimulator_clock_on_ringtire(stop):
             vin, vout = s.vrs(["baseFz"]), s.vrs(["hubFz", "baseU", "energy"])
             t, rows = 0.0, []
             for h in clock:
-                # The end-of-step input convention: the value at t + h.
-                s.slave.setReal(vin, [100.0 * math.sin(2 * math.pi * f * (t + h))])
+                # FMI timing, values only: the value at t (the default quadratic extrapolation
+                # continues it over the step).
+                s.slave.setReal(vin, [100.0 * math.sin(2 * math.pi * f * t)])
                 s.slave.doStep(t, h)
                 t += h
                 rows.append(s.slave.getReal(vout))
@@ -173,9 +177,9 @@ def test_the_omsimulator_clock_on_ringtire(stop):
 
 def test_the_omsimulator_clock_on_ringtire_coupled_to_quartercar():
     """Jacobi coupling over the 10 mm bump with the accumulated clock ending with a 5.7e-15 s
-    step (the defect of the issue: hubFz = -1.1e11 N). In the final step the tyre's hubZ jumps
-    by the coupling lag, car.hubZ(t_n) - car.hubZ(t_n-1): the tyre answers with the instantaneous
-    spring and damper force of that jump, the car (driven by a force) does not move."""
+    step (the defect of issue 11: hubFz = -1.1e11 N), exchanged as run_fmpy does (FMI timing:
+    the tyre gets road and hubZ at t_k, the car the tyre's hubFz read after that): the same
+    histories as with the exact clock, and the final step changes nothing of either FMU."""
     stop = 0.2
     steps = _clock(stop)
     n = len(steps) - 1
@@ -189,41 +193,32 @@ def test_the_omsimulator_clock_on_ringtire_coupled_to_quartercar():
     try:
         t_out, c_out = tyre.vrs(["hubFz", "contactForce"]), car.vrs(["hubZ", "bodyZ", "bodyAcc"])
         t_in, c_in = tyre.vrs(["roadZ", "hubZ"]), car.vrs(["hubFz"])
-        fz, cf = tyre.slave.getReal(t_out)
         zu, zs, acc = car.slave.getReal(c_out)
         rows, t = [], 0.0
-        for k, h in enumerate(steps):
-            tyre.slave.setReal(t_in, [road[min(k + 1, n)], zu])
+        for k, h in enumerate(steps + [None]):
+            tyre.slave.setReal(t_in, [road[min(k, n)], zu])
+            fz, cf = tyre.slave.getReal(t_out)
+            rows.append((fz, zu, zs, acc, cf))
+            if h is None:
+                break
             car.slave.setReal(c_in, [fz])
             tyre.slave.doStep(t, h)
             car.slave.doStep(t, h)
             t += h
-            fz, cf = tyre.slave.getReal(t_out)
             zu, zs, acc = car.slave.getReal(c_out)
-            rows.append((fz, zu, zs, acc, cf))
         assert _warnings(tyre) == [] and _warnings(car) == []
     finally:
         tyre.close()
         car.close()
-    rows = np.array(rows)
+    rows = np.array(rows)  # at t_0 .. t_n (accumulated) and at the stop time after the final step
     assert np.all(np.isfinite(rows))
-    ref = np.column_stack([reference.hubFz, reference.hubZ, reference.bodyZ, reference.bodyAcc])[1:]
+    ref = np.column_stack([reference.hubFz, reference.hubZ, reference.bodyZ, reference.bodyAcc])
     peaks = np.max(np.abs(ref - [LOAD, 0.0, 0.0, 0.0]), axis=0)
-    drift = np.max(np.abs(rows[:n, :4] - ref) / peaks)
+    drift = np.max(np.abs(rows[: n + 1, :4] - ref) / peaks)
     print(f"coupled, accumulated vs exact clock over {n} steps: {drift:.1e} of the peaks")
+    # The clocks differ by round-off (the accumulated one lags k h by up to 1e-14 s).
     assert drift < 1e-9
-    # The final 5.7e-15 s step: the car's outputs stay (relative to their peaks) ...
-    car_change = np.abs(rows[n, 1:4] - rows[n - 1, 1:4]) / peaks[1:]
-    # ... and the tyre's hubZ input jumped by the coupling lag dz: its wheel-centre force moves by
-    # the spring force -s dz and the damper force -betaK s dz / maxStep (the reported input rate
-    # is the mean over the last maxStep), s = pi R (kR + ktheta) the hub stiffness with the ring
-    # held; the ring itself has no time to move.
-    dz = rows[n - 1, 1] - rows[n - 2, 1]  # car.hubZ(t_n) - car.hubZ(t_n-1): rows[k] is at t_k+1
-    s = math.pi * 0.285 * (4.35e6 + 3.19e5)
-    expected = -s * (1.0 + 2e-5 / H) * dz
-    tyre_change = rows[n, 0] - rows[n - 1, 0]
-    print(f"final step {steps[-1]:.2e} s: car outputs change by {np.max(car_change):.1e} of their peaks; "
-          f"tyre hubZ jumps {dz * 1e6:.3f} um, hubFz changes {tyre_change:.4f} N (expected {expected:.4f} N)")
-    assert np.all(car_change < 1e-9)
-    assert abs(tyre_change - expected) < 0.01 * abs(expected) + 1e-9 * LOAD
-
+    # The final 5.7e-15 s step: no output of either FMU moves by more than the time shift.
+    change = np.abs(rows[n + 1, :4] - rows[n, :4]) / peaks
+    print(f"final step {steps[-1]:.2e} s: outputs change by {np.max(change):.1e} of their peaks")
+    assert np.all(change < 1e-9)

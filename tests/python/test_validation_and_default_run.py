@@ -31,9 +31,16 @@ def test_model_description_declares_the_documented_interface(model_description):
     assert [n for n, v in by_name.items() if v.causality == "output"] == [
         "hubFx", "hubFz", "baseU", "baseW", "energy", "contactForce",
     ]
-    # No direct feedthrough (INPUT TIMING): no output depends on anything during steps.
-    for unknown in md.outputs:
-        assert unknown.dependencies == [], f"{unknown.variable.name} declares dependencies"
+    # Inputs are values at the communication point (FMI timing), interpolated with the
+    # derivatives a master sets; first derivatives of outputs are available.
+    assert cs.canInterpolateInputs and cs.maxOutputDerivativeOrder == 1
+    # Direct feedthrough where the physics has it: the sidewall springs' far ends move with the
+    # wheel centre (hub forces, energy), the contact force is load + baseFz or the road spring's.
+    deps = {u.variable.name: sorted(d.name for d in u.dependencies) for u in md.outputs}
+    assert deps == {
+        "hubFx": ["hubX", "hubZ"], "hubFz": ["hubX", "hubZ"], "baseU": [], "baseW": [],
+        "energy": ["hubX", "hubZ"], "contactForce": ["baseFz", "roadZ"],
+    }, deps
     # fmpy keeps the attributes of DefaultExperiment as strings.
     assert float(md.defaultExperiment.startTime) == 0.0
     assert float(md.defaultExperiment.stopTime) == 0.1

@@ -17,12 +17,17 @@ mu zu'' + cs (zu' - zs') + ks (zu - zs) = hubFz - (ms + mu) g
 <h2>Coupling with RingTire</h2>
 <p>Set RingTire's <code>contact</code> = 2 (road contact), feed the road height under the contact point
 to RingTire.<code>roadZ</code>, and connect RingTire.<code>hubFz</code> to QuarterCar.<code>hubFz</code> and
-QuarterCar.<code>hubZ</code> to RingTire.<code>hubZ</code>. Neither output depends directly on the other model's output (the value set
-before <code>fmi2DoStep(t, h)</code> is reached at <code>t + h</code>, interpolated linearly from the
-previous one), so the loop has no algebraic part and any master (Jacobi or Gauss-Seidel) can run it.
-The coupling error is first order in the communication step (about 0.7 % on the peak
-wheel-centre force over a 10 mm bump at 100 rad/s with 1e-4 s Jacobi steps). Keep RingTire's light
-default damping: an undamped tyre ring co-simulated with a one-step coupling delay grows unstable.
+QuarterCar.<code>hubZ</code> to RingTire.<code>hubZ</code>. QuarterCar's outputs depend on no input at once
+(the wheel's mass is between); RingTire's <code>hubFz</code> depends on its <code>hubZ</code>, so a master
+sets the tyre's <code>hubZ</code> at <code>t</code> first and reads its <code>hubFz</code> for the car: the loop
+has no algebraic part. Both FMUs follow FMI 2.0 timing: the value set before
+<code>fmi2DoStep(t, h)</code> is the input at <code>t</code>, continued over the step by the derivatives set
+with <code>fmi2SetRealInputDerivatives</code> or by <code>inputExtrapolation</code> (default 3, the parabola
+through the last three values; 1 holds, 2 is linear). With the default the coupling error is third
+order in the communication step (0.04 % of the peak wheel-centre force over the history of a 10 mm
+bump at 100 rad/s with 1e-4 s Jacobi steps, 0.008 % with derivatives) and an undamped tyre ring
+stays stable. <code>fmi2GetRealOutputDerivatives</code> (order 1) gives the velocities of
+<code>hubZ</code>, <code>bodyZ</code> and <code>suspensionTravel</code>.
 The integrator is the trapezoidal rule (unconditionally stable), with internal steps of at most
 <code>maxStep</code>, taken in acceleration form: every <code>h</code> &gt; 0 is accepted, down to the
 smallest positive double, and a step far below <code>maxStep</code> changes nothing it should not.</p>

@@ -5,6 +5,7 @@ use fmi2_cs::{
     Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
     TypeDefinition, UnitDefinition, Variability as V,
 };
+use ringtire::dynamics::Extrapolation;
 
 /// Real value references.
 pub mod real {
@@ -22,6 +23,12 @@ pub mod real {
     pub const STATIC_HUB_FZ: u32 = 30;
 }
 
+/// Integer value references (distinct from the Real ones).
+pub mod integer {
+    pub const INPUT_EXTRAPOLATION: u32 = 40;
+}
+
+use integer as i;
 use real as r;
 
 static TYPES: &[TypeDefinition] =
@@ -45,7 +52,13 @@ static VARIABLES: &[Var] = &[
     param("g", r::G, "Acceleration", 9.81, 0.0, 100.0).description("Gravity"),
     param("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
-    // The value set before fmi2DoStep(t, h) is reached at t + h (linear from the previous one).
+    Var::integer("inputExtrapolation", i::INPUT_EXTRAPOLATION, C::Parameter, V::Fixed)
+        .start_integer(Extrapolation::DEFAULT_CODE)
+        .min_integer(1)
+        .max_integer(Extrapolation::MAX_CODE)
+        .description(Extrapolation::DESCRIPTION),
+    // A value set before fmi2DoStep(t, h) is the input at t (FMI 2.0); over the step it follows
+    // the derivatives set with fmi2SetRealInputDerivatives, or inputExtrapolation.
     Var::real("hubFz", r::HUB_FZ, C::Input, V::Continuous)
         .declared_type("Force")
         .start(2452.5)
@@ -93,4 +106,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription::new("QuarterCar", "
         tolerance: None,
         step_size: Some(1e-4),
     })
-    .capabilities(CoSimulationCapabilities::DEFAULT);
+    .capabilities(CoSimulationCapabilities {
+        can_interpolate_inputs: true,
+        max_output_derivative_order: 1,
+        ..CoSimulationCapabilities::DEFAULT
+    });

@@ -97,7 +97,7 @@ pub fn drive(inst: &mut Instance, seed: usize, t0: f64, h: f64, n: usize) -> Vec
     let mut out = Vec::with_capacity(n);
     for k in 0..n {
         let t = t0 + k as f64 * h;
-        let f = forcing(seed, t + h);
+        let f = forcing(seed, t); // FMI timing: the value at the step's start
         let s = inst.set_real(&[r::BASE_FX, r::BASE_FZ], &f);
         assert_eq!(s, Status::Ok, "set at step {k}: {}", inst.take_log());
         let s = inst.do_step(t, h);

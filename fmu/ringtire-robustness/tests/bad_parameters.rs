@@ -53,6 +53,7 @@ const INTEGERS: &[(&str, u32, &[i32])] = &[
     ("nodes", i::NODES, &[0, -1, 7, 65537, i32::MAX, i32::MIN]),
     ("scheme", i::SCHEME, &[0, -1, 3, i32::MAX, i32::MIN]),
     ("integrator", i::INTEGRATOR, &[0, -1, 3, i32::MAX, i32::MIN]),
+    ("inputExtrapolation", i::INPUT_EXTRAPOLATION, &[0, -1, 4, i32::MAX, i32::MIN]),
 ];
 
 /// Fast but otherwise default settings for the runs (32 nodes).

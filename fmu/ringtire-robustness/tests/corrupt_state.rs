@@ -160,8 +160,9 @@ fn other_versions_models_and_guids_are_refused_by_name() {
     let blob = f.blob.clone();
     let mut cases: Vec<(&str, Vec<u8>, &str)> = Vec::new();
     let mut v = blob.clone();
-    v[8..12].copy_from_slice(&2u32.to_le_bytes());
-    cases.push(("format version 2", with_checksum(v), "version"));
+    let other = fmi2_cs::STATE_FORMAT_VERSION + 1;
+    v[8..12].copy_from_slice(&other.to_le_bytes());
+    cases.push(("another format version", with_checksum(v), "version"));
     let mut m = blob.clone();
     let at = find(&m, b"RingTire");
     m[at..at + 8].copy_from_slice(b"QuarterC");

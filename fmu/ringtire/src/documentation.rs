@@ -38,27 +38,35 @@ forward). Both are totals (stationary + dynamic).</li>
 </ul>
 
 <h2>Inputs across a communication step</h2>
-<p>The values set before <code>fmi2DoStep(t, h)</code> are the input values at the end of the step,
-<code>t + h</code>; during the step the FMU interpolates linearly from the values in effect at
-<code>t</code> (the previous ones). The forcing is thus continuous, which keeps the undamped stiff
-(membrane and shear) modes of the ring quiet, and an input that is linear over each step is followed
-exactly. Consequently the outputs at a communication point do not depend on the inputs set at that
-point (the model structure declares no direct feedthrough, so couplings have no algebraic loop). A
-master that samples a known signal at the start of each step sees it delayed by one step
-<code>h</code>; to avoid that, set the value for <code>t + h</code> before stepping from
-<code>t</code>. A step of <code>h</code> is split into ceil(<code>h</code> / <code>maxStep</code>) equal
-internal steps; the effective matrix is factorised once per internal step size and cached, so
-variable communication steps are cheap.</p>
+<p>FMI 2.0 timing: the value set before <code>fmi2DoStep(t, h)</code> is the input at <code>t</code>.
+The outputs that depend on an input at once show it right after <code>fmi2SetReal</code>, as the
+model structure declares: <code>hubFx</code>, <code>hubFz</code> and <code>energy</code> depend on
+<code>hubX</code>, <code>hubZ</code> (the sidewall springs' far ends move with the wheel centre),
+<code>contactForce</code> on <code>baseFz</code> and <code>roadZ</code>. A value that differs from the one
+the FMU assumed at the end of the previous step is a jump at <code>t</code>: displacements are
+continuous, velocities jump by the impulse of the dampers whose far ends jump, accelerations by the
+change of force. Over the step an input follows the derivatives set with
+<code>fmi2SetRealInputDerivatives</code> (<code>canInterpolateInputs</code>; orders 1 and 2, for the next
+step only; without order 2 the change of the first derivatives since the previous point gives
+it, except after a secant slope, whose line is followed), or else <code>inputExtrapolation</code>: 1 held
+(no overshoot, phase lag omega h / 2), 2 linear through the last two values, 3 (default) the parabola
+through the last three (phase within 0.3 degrees and amplitude within 0.2 % of the exact signal's
+response at 350 Hz with h = 1e-4 s; a step in the input overshoots by 200 % over the next step, so
+hold inputs with steps or give their derivatives). In co-simulation with a vehicle model the
+default makes the coupling error third order in <code>h</code> and keeps even the undamped ring
+stable. <code>fmi2GetRealOutputDerivatives</code> (order 1) gives the rates of <code>hubFx</code>,
+<code>hubFz</code>, <code>baseU</code> and <code>baseW</code>. A step of <code>h</code> is split into
+ceil(<code>h</code> / <code>maxStep</code>) equal internal steps; the effective matrix is factorised once
+per internal step size and cached, so variable communication steps are cheap.</p>
 <p>Every <code>h</code> &gt; 0 is accepted, down to the smallest positive double: each internal step
 solves for the new acceleration, whose matrix tends to the mass matrix as the step shrinks, so a
 step far below <code>maxStep</code> (such as the last step of 1e-14 s that floating-point master clocks
 end runs with) changes nothing it should not. The dampers driven by an input (the sidewall dampers
 <code>betaK</code> by <code>hubX</code>/<code>hubZ</code>, the contact damper <code>cContact</code> by
-<code>roadZ</code>) act on the ring with their exact impulse, damping times the input's change over
-the step, whatever <code>h</code> is: an input that jumps within a vanishing step gives the velocity
-impulse it physically is. The damper forces in the outputs and the contact's open/closed decision
-use the input rate averaged over the last <code>maxStep</code> seconds (the slope of the last step when
-<code>h</code> &gt;= <code>maxStep</code>).</p>
+<code>roadZ</code>) act on the ring with their exact impulse, damping times the input's change, whatever
+<code>h</code> is: an input that jumps at a communication point gives the velocity impulse it
+physically is. The damper forces in the outputs and the contact's open/closed decision use the
+input's rate on the path it follows.</p>
 
 <h2>Validity range and recommended settings</h2>
 <ul>

@@ -5,7 +5,8 @@ use std::sync::Arc;
 
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
 use ringtire::dynamics::{
-    Contact, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Outputs, Rayleigh,
+    Contact, Extrapolation, Given, InputPath, InputSamples, Inputs, Integrator, IntegratorState, LinearRing,
+    LinearSystem, Method, Outputs, Rayleigh,
 };
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
@@ -89,6 +90,20 @@ fn inputs(v: &Store) -> Inputs {
         road_z: v.real(r::ROAD_Z),
         ..Inputs::default()
     }
+}
+
+/// The input value references in the order of [`Inputs::to_array`] (`None`: not an input of
+/// this FMU).
+const INPUT_VRS: [Option<u32>; 6] =
+    [Some(r::BASE_FX), Some(r::BASE_FZ), Some(r::HUB_X), Some(r::HUB_Z), Some(r::ROAD_Z), None];
+
+/// The input derivatives of `order` set for the next step.
+fn given(v: &Store, order: usize) -> Given {
+    INPUT_VRS.map(|vr| vr.and_then(|vr| v.real_derivative(vr, order)))
+}
+
+fn extrapolation(v: &Store) -> Result<Extrapolation, ModelError> {
+    Extrapolation::from_parameter(v.integer(i::INPUT_EXTRAPOLATION)).map_err(error)
 }
 
 /// Writes the outputs into the store.
@@ -189,6 +204,8 @@ pub struct RingTire {
     integrator: Option<Integrator<LinearRing>>,
     /// Whether the vibration amplitude warning has been given (reset when it falls back).
     warned_amplitude: bool,
+    /// The inputs at the previous communication points (for the extrapolation).
+    samples: InputSamples,
 }
 
 impl RingTire {
@@ -211,6 +228,15 @@ impl RingTire {
         }
     }
 
+    /// The path the next step will follow from the current time, for a step as long as the
+    /// last one (maxStep at the start): the derivatives set for it, or the extrapolation.
+    fn path_now(&self, v: &Store) -> Result<InputPath, ModelError> {
+        let Some(it) = &self.integrator else { return Ok(InputPath::hold(inputs(v))) };
+        let t = it.time();
+        let h = self.samples.since_last(t).unwrap_or(it.max_step());
+        Ok(self.samples.path(t, &inputs(v), &given(v, 1), &given(v, 2), h, extrapolation(v)?))
+    }
+
     fn start_integrator(
         &mut self,
         p: &Arc<Prepared>,
@@ -223,7 +249,9 @@ impl RingTire {
 
 /// Version of the model's FMU-state payload. 3: the integrator's acceleration excludes the
 /// input-rate (damper) forces, which act as impulses, and its rates are the mean over maxStep.
-const PAYLOAD_VERSION: u32 = 3;
+/// 4: inputs at the start of the step (FMI timing); the input samples follow the integrator
+/// state.
+const PAYLOAD_VERSION: u32 = 4;
 
 /// The vibration amplitude (as a fraction of R) above which a warning is logged.
 const AMPLITUDE_WARNING: f64 = 0.05;
@@ -270,15 +298,27 @@ impl Model for RingTire {
             publish(&it.outputs(), v);
             return Ok(());
         }
-        // No direct feedthrough: inputs set now act over the next step.
+        // The inputs set now are the inputs at this communication point: the hub force depends
+        // on the wheel-centre position at once (the sidewall springs' far ends), the contact
+        // force on the road or base force.
+        // The damper forces in the outputs take the rates of the path the next step will follow.
+        let path = self.path_now(v)?;
+        if let Some(it) = self.integrator.as_mut() {
+            it.set_inputs(&inputs(v)).map_err(error)?;
+            it.set_rates(&path.rate(0.0)).map_err(error)?;
+        }
         self.publish_outputs(v);
         Ok(())
     }
 
-    fn do_step(&mut self, v: &mut Store, _t: f64, h: f64, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+    fn do_step(&mut self, v: &mut Store, t: f64, h: f64, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let how = extrapolation(v)?;
         let it = self.integrator.as_mut().ok_or_else(|| ModelError::error("model not initialised"))?;
         let before = it.factorisations();
-        it.advance(h, &inputs(v)).map_err(error)?;
+        let (value, d1) = (inputs(v), given(v, 1));
+        let path = self.samples.path(t, &value, &d1, &given(v, 2), h, how);
+        it.advance_along(h, &path).map_err(error)?;
+        self.samples.record(t, &value, &d1);
         if it.factorisations() != before && ctx.is_enabled("logStep") {
             let steps = (h / it.max_step()).ceil();
             ctx.log(
@@ -313,12 +353,38 @@ impl Model for RingTire {
         Ok(())
     }
 
+    /// First derivatives of the hub forces (through [`LinearRing::hub_force_rate`]) and of the
+    /// base displacements (the base node's velocity).
+    fn output_derivative(&self, v: &Store, vr: u32, _order: u32, _ctx: &mut Context<'_>) -> Result<f64, ModelError> {
+        let it = self
+            .integrator
+            .as_ref()
+            .ok_or_else(|| ModelError::error("output derivatives are available after fmi2ExitInitializationMode"))?;
+        let st = it.state();
+        match vr {
+            r::HUB_FX | r::HUB_FZ => {
+                // The input rates now: those of the path the next step will follow from here
+                // (the hub force depends on the wheel centre at once).
+                let path = self.path_now(v)?;
+                let (rates, rates2) = (path.rate(0.0), path.d2);
+                let rate = it.system().hub_force_rate(st, &rates, &rates2);
+                Ok(if vr == r::HUB_FX { rate[0] } else { rate[1] })
+            }
+            r::BASE_U => Ok(st.v[0]),
+            r::BASE_W => Ok(st.v[1]),
+            _ => Err(ModelError::error(format!(
+                "no derivative for output vr {vr}: RingTire gives first derivatives of hubFx, hubFz, baseU and baseW"
+            ))),
+        }
+    }
+
     fn save_state(&self, out: &mut Vec<u8>) {
         match &self.integrator {
             None => out.push(0),
             Some(it) => {
                 out.push(1);
                 it.state().encode(out);
+                self.samples.encode(out);
             }
         }
     }
@@ -328,10 +394,16 @@ impl Model for RingTire {
         let mut model = RingTire::default();
         match bytes.split_first() {
             Some((0, [])) => Ok(model),
-            Some((1, state)) => {
+            Some((1, bytes)) => {
                 // The matrices are rebuilt from the parameters (deterministic: bit-identical).
                 let p = model.prepare(v, ctx)?;
-                let state = IntegratorState::decode(state, p.sys.dim()).map_err(|e| bad(e.to_string()))?;
+                let (state, used) =
+                    IntegratorState::decode_prefix(bytes, p.sys.dim()).map_err(|e| bad(e.to_string()))?;
+                let (samples, n) = InputSamples::decode(&bytes[used..]).map_err(|e| bad(e.to_string()))?;
+                if used + n != bytes.len() {
+                    return Err(bad(format!("{} trailing bytes", bytes.len() - used - n)));
+                }
+                model.samples = samples;
                 let mut it = model.start_integrator(&p, v, state.time)?;
                 it.restore(&state).map_err(error)?;
                 model.integrator = Some(it);

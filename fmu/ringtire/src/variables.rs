@@ -7,6 +7,7 @@ use fmi2_cs::{
     Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription, ScalarVariable as Var,
     TypeDefinition, UnitDefinition, Variability as V,
 };
+use ringtire::dynamics::Extrapolation;
 
 /// Real value references.
 pub mod real {
@@ -59,6 +60,7 @@ pub mod integer {
     pub const INTEGRATOR: u32 = 52;
     pub const NEWTON_ITERATIONS: u32 = 53;
     pub const CONTACT: u32 = 54;
+    pub const INPUT_EXTRAPOLATION: u32 = 55;
 }
 
 /// Boolean value references.
@@ -134,6 +136,11 @@ const fn with_hub_inputs() -> [u32; 16] {
 static DEPENDS_STATIONARY: [u32; 14] = STATIONARY;
 static DEPENDS_CONTACT: [u32; 5] = [r::LOAD, r::K_CONTACT, i::CONTACT, r::ROAD_Z, r::BASE_FZ];
 static DEPENDS_STATIONARY_AND_HUB: [u32; 16] = with_hub_inputs();
+/// The hub force and the energy depend on the wheel-centre inputs at once (the sidewall
+/// springs' far ends move with them).
+static DEPENDS_HUB: [u32; 2] = [r::HUB_X, r::HUB_Z];
+/// The contact force: load + baseFz (contact = 1), or the road spring's far end (contact = 2).
+static DEPENDS_BASE_AND_ROAD: [u32; 2] = [r::BASE_FZ, r::ROAD_Z];
 
 /// A fixed Real parameter of declared type `ty` (which carries the unit).
 const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {
@@ -194,11 +201,16 @@ static VARIABLES: &[Var] = &[
         .min_integer(1)
         .max_integer(2)
         .description("Time integrator: 1 Newmark (newmarkBeta, newmarkGamma), 2 generalised-alpha (rhoInf)"),
+    Var::integer("inputExtrapolation", i::INPUT_EXTRAPOLATION, C::Parameter, V::Fixed)
+        .start_integer(Extrapolation::DEFAULT_CODE)
+        .min_integer(1)
+        .max_integer(Extrapolation::MAX_CODE)
+        .description(Extrapolation::DESCRIPTION),
     Var::boolean("nonlinear", b::NONLINEAR, C::Parameter, V::Fixed)
         .start_boolean(true)
         .description("Geometrically nonlinear stationary state (false: linear about the undeformed ring)"),
-    // Inputs. Values set before fmi2DoStep(t, h) are reached at t + h, interpolated linearly
-    // from the previous values: outputs at t do not depend on them (no direct feedthrough).
+    // Inputs. A value set before fmi2DoStep(t, h) is the input at t (FMI 2.0); over the step it
+    // follows the derivatives set with fmi2SetRealInputDerivatives, or inputExtrapolation.
     Var::real("baseFx", r::BASE_FX, C::Input, V::Continuous)
         .declared_type("Force")
         .start(0.0)
@@ -222,12 +234,12 @@ static VARIABLES: &[Var] = &[
     // Outputs.
     Var::real("hubFx", r::HUB_FX, C::Output, V::Continuous)
         .declared_type("Force")
-        .depends_on(&[])
+        .depends_on(&DEPENDS_HUB)
         .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
         .description("Total force of the ring on the wheel centre, x (forward)"),
     Var::real("hubFz", r::HUB_FZ, C::Output, V::Continuous)
         .declared_type("Force")
-        .depends_on(&[])
+        .depends_on(&DEPENDS_HUB)
         .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
         .description("Total force of the ring on the wheel centre, z (up); equals load at rest"),
     Var::real("baseU", r::BASE_U, C::Output, V::Continuous)
@@ -244,12 +256,12 @@ static VARIABLES: &[Var] = &[
         ),
     Var::real("energy", r::ENERGY, C::Output, V::Continuous)
         .declared_type("Energy")
-        .depends_on(&[])
+        .depends_on(&DEPENDS_HUB)
         .initially_depends_on(&[])
         .description("Mechanical energy of the vibration about the stationary state"),
     Var::real("contactForce", r::CONTACT_FORCE, C::Output, V::Continuous)
         .declared_type("Force")
-        .depends_on(&[])
+        .depends_on(&DEPENDS_BASE_AND_ROAD)
         .initially_depends_on(&DEPENDS_CONTACT)
         .description("Vertical contact force on the base: road contact force (>= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1"),
     // Calculated parameters of the stationary state.
@@ -306,4 +318,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription::new("RingTire", "Ri
         tolerance: None,
         step_size: Some(1e-4),
     })
-    .capabilities(CoSimulationCapabilities::DEFAULT);
+    .capabilities(CoSimulationCapabilities {
+        can_interpolate_inputs: true,
+        max_output_derivative_order: 1,
+        ..CoSimulationCapabilities::DEFAULT
+    });
