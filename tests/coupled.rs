@@ -166,3 +166,63 @@ fn a_road_outside_the_linear_range_stops_the_reference_with_an_error() {
     let e = coupled().run_on_road(&bump(0.3), speed(), 0.2, 1e-4, Method::default()).unwrap_err();
     assert!(e.to_string().contains("exceeds R/2"), "{e}");
 }
+
+/// The eigenvalues with Im > 0 of M x'' + C x' + K x = 0 (dense, small), by |lambda|.
+fn small_modes(m: &[f64], c: &[Vec<f64>], k: &[Vec<f64>]) -> Vec<faer::c64> {
+    let n = m.len();
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(j - n == i),
+        (false, true) => -k[i - n][j] / m[i - n],
+        (false, false) => -c[i - n][j - n] / m[i - n],
+    });
+    let mut l: Vec<faer::c64> = a.eigenvalues().unwrap().into_iter().filter(|l| l.im > 0.0).collect();
+    l.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
+    l
+}
+
+/// Closed forms for the coupled modes. The body mode is that of the 2-DOF quarter car on the
+/// tyre's static vertical stiffness k_v in series with kContact, 1 / kt = 1 / k_v + 1 / kContact
+/// (the ring's own modes are above 80 Hz, so it acts as a massless spring there): frequency and
+/// damping ratio within 1e-3 (measured 6.5e-6 and 6e-6). The wheel hop needs the ring's mass:
+/// the 3-DOF estimate hangs the ring's rigid mass 2 pi R rho A on the sidewall stiffness
+/// S = pi R (kR + kTheta) under the hub and on the rest of k_v (1 / kb = 1 / k_v - 1 / S) in series
+/// with kContact; its frequency is within 0.3 % (measured 17.669 against 17.655 Hz, 8e-4; the
+/// 2-DOF's 17.970 Hz is 1.8 % high, which this test also pins). The ring's Rayleigh damping adds
+/// to the hop's damping ratio (0.1126 against 0.1100 without it), so that is not asserted.
+#[test]
+fn coupled_modes_match_the_quarter_car_closed_forms() {
+    let sys = coupled();
+    let lambdas = sys.eigenvalues(2).unwrap();
+    let qc = QuarterCarParams::default();
+    let ring = sys.ring();
+    let p = ring.matrices.ring.params();
+    let k_v = ring.matrices.contact_stiffness().unwrap()[1];
+    let s = ring.s_hub_zz();
+    let m_ring = std::f64::consts::TAU * p.R * p.rho * p.e * p.b;
+    let (ms, mu, ks, cs) = (qc.ms, qc.mu, qc.ks, qc.cs);
+    let kt = 1.0 / (1.0 / k_v + 1.0 / CONTACT.stiffness);
+    let two = small_modes(&[ms, mu], &[vec![cs, -cs], vec![-cs, cs]], &[vec![ks, -ks], vec![-ks, ks + kt]]);
+    let kr = 1.0 / ((1.0 / k_v - 1.0 / s) + 1.0 / CONTACT.stiffness);
+    let three = small_modes(
+        &[ms, mu, m_ring],
+        &[vec![cs, -cs, 0.0], vec![-cs, cs, 0.0], vec![0.0, 0.0, 0.0]],
+        &[vec![ks, -ks, 0.0], vec![-ks, ks + s, -s], vec![0.0, -s, s + kr]],
+    );
+    let f = |l: &faer::c64| l.norm() / std::f64::consts::TAU;
+    let zeta = |l: &faer::c64| -l.re / l.norm();
+    println!(
+        "body {:.6} Hz, zeta {:.5} (2-DOF {:.6} Hz, {:.5}); wheel hop {:.4} Hz (3-DOF {:.4} Hz, 2-DOF {:.4} Hz)",
+        f(&lambdas[0]),
+        zeta(&lambdas[0]),
+        f(&two[0]),
+        zeta(&two[0]),
+        f(&lambdas[1]),
+        f(&three[1]),
+        f(&two[1])
+    );
+    assert!((f(&lambdas[0]) / f(&two[0]) - 1.0).abs() < 1e-3);
+    assert!((zeta(&lambdas[0]) / zeta(&two[0]) - 1.0).abs() < 1e-3);
+    assert!((f(&lambdas[1]) / f(&three[1]) - 1.0).abs() < 3e-3);
+    assert!(f(&two[1]) / f(&lambdas[1]) - 1.0 > 0.01, "the ring's mass lowers the wheel hop");
+}

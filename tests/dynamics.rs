@@ -149,7 +149,11 @@ fn forced_response_at_150_hz_matches_the_frequency_response() {
     println!(
         "150 Hz: simulated {h_sim:.5}, FRF {h_frf:.5}: amplitude error {amp_err:.2e}, phase error {phase_err:.2e} rad"
     );
-    assert!(amp_err.abs() < 0.01 && phase_err.abs() < 0.01);
+    // The trapezoidal rule's error is of the order of its period error (omega dt)^2 / 12 =
+    // 3.0e-5 at 150 Hz with dt = 2e-5 s (measured 3.5e-5, and 1.9e-6 rad in phase): bounds 3x
+    // the closed form and 5x the measured phase.
+    let closed_form = (2.0 * PI * 150.0 * 2e-5f64).powi(2) / 12.0;
+    assert!(amp_err.abs() < 3.0 * closed_form && phase_err.abs() < 1e-5, "{amp_err:e}, {phase_err:e}");
 }
 
 #[test]
@@ -163,7 +167,9 @@ fn large_steps_stay_bounded_and_accurate_at_50_hz() {
         h_sim.norm(),
         h_frf.norm()
     );
-    assert!(amp_err.abs() < 0.05);
+    // Measured 6.95e-4, far below the period error (omega dt)^2 / 12 = 8.2e-3 of the resonant
+    // part because the 50 Hz response is nearly quasi-static: bound 3x the measured value.
+    assert!(amp_err.abs() < 2e-3, "{amp_err:e}");
 }
 
 #[test]

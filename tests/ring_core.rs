@@ -226,7 +226,12 @@ fn jacobian_equals_central_differences_at_a_loaded_rotating_state() {
             }
         }
         println!("{scheme:?}: max |J_fd - J| / column scale = {worst:.2e}");
-        assert!(worst < 1e-6, "{scheme:?}: {worst}");
+        // Central differences with steps of 1e-7 are at their round-off floor here (the
+        // truncation error, ~d^2 |J''|, is far below): measured 3.3e-10 (staggered) and 1.9e-11
+        // (collocated); bounds 15x those. Switching rotation off changes J by 9.2e-4 of the
+        // column scale and pressure off by 2.2e-4, so a 0.01 % error in those terms fails.
+        let bound = if scheme == Scheme::Staggered { 5e-9 } else { 3e-10 };
+        assert!(worst < bound, "{scheme:?}: {worst}");
     }
 }
 
@@ -282,6 +287,7 @@ fn global_equilibrium_is_exact_for_the_staggered_scheme() {
         let hd = m.frf(&[0.0], &d).unwrap()[0];
         assert!((hd.zz() - faer::c64::new(1.0, 0.0)).norm() <= 1e-10, "damped H_zz(0) = {}", hd.zz());
     }
+    let mut imbalance = Vec::new();
     for nodes in [64, 128] {
         let (ring, m) = solve(RingParams::paper_load_case().with_nodes(nodes), Scheme::Collocated);
         let fz = ring.hub_force(&m.q_stationary)[1];
@@ -291,7 +297,12 @@ fn global_equilibrium_is_exact_for_the_staggered_scheme() {
             fz / ring.params().F - 1.0,
             h.re - 1.0
         );
+        imbalance.push((fz / ring.params().F - 1.0).abs());
     }
+    // The paper's collocated scheme does not balance the load (measured 1.7e-2 at N = 64,
+    // 2.4e-3 at 128: it falls by 7x per doubling) where the staggered one is exact to 1e-10.
+    assert!(imbalance[0] > 1e-2 && imbalance[1] > 1e-3, "{imbalance:?}");
+    assert!(imbalance[0] / imbalance[1] > 4.0, "{imbalance:?}");
 }
 
 #[test]
@@ -405,8 +416,10 @@ fn linear_and_nonlinear_states_agree_for_a_small_load() {
             dn(&nl.q),
             100.0 * diff
         );
-        if let Some(m) = max_diff {
-            assert!(diff < m, "load {}: {diff}", p.F);
+        match max_diff {
+            Some(m) => assert!(diff < m, "load {}: {diff}", p.F),
+            // The pre-stressed paper case: the states differ by 13.2 % (asserted > 5 %).
+            None => assert!(diff > 0.05, "paper case: linear and nonlinear differ by only {diff}"),
         }
     }
 }

@@ -168,10 +168,12 @@ def test_dominant_spectral_peak_is_the_frf_resonance(spectrum, cli_path):
     )
     # And the resonance height: the trapezoidal rule (gamma = 1/2) adds no numerical
     # damping, so the peak of the sampled spectrum matches the FRF-predicted peak within the
-    # half-bin sampling loss (< 1 % for a 9 Hz wide resonance) plus leakage: bound 5 %.
+    # half-bin sampling loss (< 1 % for a 9 Hz wide resonance) plus leakage; here the
+    # integrated resonance (240.34 Hz) is 0.34 bin from the 240 Hz bin: measured -0.14 %,
+    # bound 0.5 %.
     near = np.abs(f_frf - f_res) <= 5.0
     predicted_peak = np.max(STEP_FORCE * np.abs(h_frf[near] - 1.0) / (2 * np.pi * f_frf[near]))
-    assert magnitude_untapered[dominant] == pytest.approx(predicted_peak, rel=0.05)
+    assert magnitude_untapered[dominant] == pytest.approx(predicted_peak, rel=0.005)
     print(
         f"dominant peak {f_dom:.1f} Hz vs FRF maximum {f_res:.1f} Hz "
         f"(as integrated {newmark_frequency(f_res, H):.2f} Hz); peak |X| "

@@ -126,6 +126,7 @@ fn a_diverging_input_is_refused_with_a_reason() {
     assert_eq!(s, Status::Error, "{log}");
     println!("doubling base force: refused at step {step}: {log}");
     assert!(step > 5, "refused only once large");
+    assert!(log.contains("exceeds R/2") && log.contains("outside the model's range"), "the reason: {log}");
     assert_recovers(&mut inst);
 }
 
@@ -137,6 +138,7 @@ fn a_diverging_hub_motion_is_refused_with_a_reason() {
     let (step, s, log) =
         step_until_refused(&mut inst, &[r::HUB_X, r::HUB_Z], |k| vec![0.0, 1e-6 * 1.5f64.powi(k as i32)], 2000);
     assert_eq!(s, Status::Error, "{log}");
+    assert!(log.contains("exceeds R/2") && log.contains("outside the model's range"), "the reason: {log}");
     println!("growing hub motion: refused at step {step}: {log}");
     assert_recovers(&mut inst);
 }

@@ -57,8 +57,8 @@ fn eight_instances_in_eight_threads_match_the_sequential_run_bit_for_bit() {
     }
 }
 
-/// Instances created, initialised and freed concurrently while others step: instantiation
-/// and freeing touch no shared state either.
+/// Instances created, initialised (a Newton solve and a factorisation each), stepped and freed
+/// concurrently while others step: none of that touches shared state either.
 #[test]
 fn instantiating_and_freeing_while_other_threads_step() {
     let reference = run(3);
@@ -68,8 +68,17 @@ fn instantiating_and_freeing_while_other_threads_step() {
             .map(|t| {
                 s.spawn(move || {
                     for n in 0..40 {
-                        let mut inst = Instance::new(&format!("churn{t}-{n}"), n % 2 == 0).expect("instantiate");
-                        assert_eq!(inst.reset(), ringtire_robustness::Status::Ok);
+                        let name = format!("churn{t}-{n}");
+                        if n % 2 == 0 {
+                            let mut inst = Instance::new(&name, n % 4 == 0).expect("instantiate");
+                            assert_eq!(inst.reset(), ringtire_robustness::Status::Ok);
+                        } else {
+                            let reals = [(r::LOAD, 1000.0 + 10.0 * n as f64)];
+                            let mut inst = initialised(&name, &reals, &[(i::NODES, 32)])
+                                .unwrap_or_else(|(s, log)| panic!("{name}: {s:?} {log}"));
+                            let out = drive(&mut inst, t, 0.0, H, 20);
+                            assert!(out.iter().flatten().all(|b| f64::from_bits(*b).is_finite()), "{name}");
+                        }
                     }
                 })
             })
