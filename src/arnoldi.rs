@@ -128,30 +128,38 @@ fn norm(a: &[f64]) -> f64 {
 mod tests {
     use super::*;
 
-    /// A block-diagonal matrix with known eigenvalues: 2x2 rotation-scaling blocks
-    /// (a, -b; b, a) with eigenvalues a +- i b, and real diagonal entries.
+    /// A block-diagonal matrix with known eigenvalues, complex and real: 2x2 rotation-scaling
+    /// blocks (a, -b; b, a) with eigenvalues a +- i b, and real diagonal entries of alternating
+    /// sign whose moduli fall between those of the blocks. The ten largest come out as the
+    /// eigenvalues themselves (not only their moduli), with their eigenvectors.
     #[test]
     fn finds_known_complex_and_real_eigenvalues() {
         let n = 200;
-        let mut diag = vec![[0.0; 2]; n / 2];
-        for (k, d) in diag.iter_mut().enumerate() {
-            let r = 1.0 / (1.0 + k as f64);
-            *d = [0.1 * r, r];
-        }
+        let blocks = 50;
+        let diag: Vec<[f64; 2]> = (0..blocks).map(|k| [0.1 / (1.0 + k as f64), 1.0 / (1.0 + k as f64)]).collect();
+        let real: Vec<f64> =
+            (0..n - 2 * blocks).map(|j| if j % 2 == 0 { 0.95 } else { -0.95 } / (1.0 + j as f64)).collect();
+        let mut expected: Vec<c64> = diag.iter().flat_map(|d| [c64::new(d[0], d[1]), c64::new(d[0], -d[1])]).collect();
+        expected.extend(real.iter().map(|&r| c64::new(r, 0.0)));
+        expected.sort_by(|x, y| y.norm().total_cmp(&x.norm()));
         let apply = |x: &[f64], y: &mut [f64]| {
             for (k, d) in diag.iter().enumerate() {
                 let (a, b) = (d[0], d[1]);
                 y[2 * k] = a * x[2 * k] - b * x[2 * k + 1];
                 y[2 * k + 1] = b * x[2 * k] + a * x[2 * k + 1];
             }
+            for (j, r) in real.iter().enumerate() {
+                y[2 * blocks + j] = r * x[2 * blocks + j];
+            }
             Ok(())
         };
         let pairs = largest_eigenpairs(n, 10, 1e-10, apply).unwrap();
-        assert_eq!(pairs.len(), 10);
+        // By modulus: 1.005 (pair), 0.95, 0.5025 (pair), 0.475, 0.335 (pair), 0.317, 0.251 (pair):
+        // the tenth is half of a pair, which is kept whole, so eleven come back, three real.
+        assert_eq!(pairs.len(), 11);
+        assert_eq!(pairs.iter().filter(|(v, _)| v.im.abs() < 1e-12).count(), 3);
         for (k, (v, x)) in pairs.iter().enumerate() {
-            let d = diag[k / 2];
-            let expected = d[0] * d[0] + d[1] * d[1];
-            assert!((v.norm_sqr() - expected).abs() < 1e-9 * expected, "{k}: {v} vs {d:?}");
+            assert!(expected[..11].iter().any(|e| (v - e).norm() < 1e-9 * e.norm()), "{k}: {v} is not an eigenvalue");
             // Eigenvector check: A x = v x.
             let xr: Vec<f64> = x.iter().map(|z| z.re).collect();
             let xi: Vec<f64> = x.iter().map(|z| z.im).collect();

@@ -149,6 +149,50 @@ mod tests {
         assert!(r.height(1e-3).abs() < 1e-6);
     }
 
+    /// The generated signal has the ISO 8608 spectrum: Welch's estimate (Hann windows of
+    /// 100 m, half overlapping, over 2 km sampled every 5 cm) of the one-sided displacement PSD,
+    /// averaged over octave bands of 0.05-2.8 cycles/m, against G_d(n) = G0 (n / n0)^-2 averaged
+    /// over the same bins (39 segments, 5 to 120 bins per band). Measured ratios 0.988-1.051;
+    /// bound 15 % (3x the largest deviation); a road one class off (4x the PSD) fails in every
+    /// band.
+    #[test]
+    fn the_generated_road_has_the_iso8608_spectrum() {
+        let g0 = 64e-6;
+        let r = RandomRoad::new('B', 3, 0.0).unwrap();
+        let (dx, seg, total) = (0.05, 2000usize, 40_000usize);
+        let x: Vec<f64> = (0..total).map(|k| r.height(k as f64 * dx)).collect();
+        let w: Vec<f64> =
+            (0..seg).map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / seg as f64).cos()).collect();
+        let w2: f64 = w.iter().map(|v| v * v).sum::<f64>() * dx;
+        let length = seg as f64 * dx;
+        let bands = [(0.05, 0.1), (0.1, 0.2), (0.2, 0.4), (0.4, 0.8), (0.8, 1.6), (1.6, 2.8)];
+        for (lo, hi) in bands {
+            let bins: Vec<f64> =
+                (1..).map(|k| k as f64 / length).skip_while(|n| *n < lo).take_while(|n| *n < hi).collect();
+            let (mut measured, mut expected) = (0.0, 0.0);
+            for &n in &bins {
+                let mut psd = 0.0;
+                let mut count = 0;
+                for start in (0..=total - seg).step_by(seg / 2) {
+                    let (mut re, mut im) = (0.0, 0.0);
+                    for k in 0..seg {
+                        let phase = 2.0 * std::f64::consts::PI * n * k as f64 * dx;
+                        let v = w[k] * x[start + k];
+                        re += v * phase.cos();
+                        im -= v * phase.sin();
+                    }
+                    psd += 2.0 * (re * re + im * im) * dx * dx / w2;
+                    count += 1;
+                }
+                measured += psd / count as f64;
+                expected += g0 * (n / 0.1).powi(-2);
+            }
+            let ratio = measured / expected;
+            println!("{lo}-{hi} cycles/m ({} bins): Welch / ISO 8608 = {ratio:.3}", bins.len());
+            assert!((ratio - 1.0).abs() < 0.15, "band {lo}-{hi}: ratio {ratio}");
+        }
+    }
+
     #[test]
     fn the_bump_is_a_raised_cosine() {
         let b = RoadProfile::Bump { height: 0.01, length: 0.2, start: 1.0 };

@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use faer::c64;
 use ringtire::dynamics::{
-    Contact, InputPath, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, Method, QuarterCar,
-    QuarterCarParams, Rayleigh,
+    Contact, InputPath, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, MAX_SUBSTEPS, Method,
+    QuarterCar, QuarterCarParams, Rayleigh,
 };
 use ringtire::ring::frame;
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
@@ -693,4 +693,21 @@ fn a_jittering_master_clock_changes_nothing() {
     assert!(longest > 1e-12, "the clock did not jitter above H ({longest:e})");
     assert_eq!(exact.state().u, jittered.state().u);
     assert_eq!(jittered.factorisations(), 1);
+}
+
+/// The sub-step limit at its boundary: a request of exactly MAX_SUBSTEPS internal steps runs,
+/// one more is refused with the reason, and the refused request leaves the state as it was.
+#[test]
+fn the_sub_step_limit_holds_at_its_boundary() {
+    let p = QuarterCarParams::default();
+    let sys = Arc::new(QuarterCar::new(p).unwrap());
+    let max_step = 1e-6;
+    let rest = Inputs { hub_force_z: p.static_hub_force() + 10.0, ..zero() };
+    let mut it = Integrator::new(sys, Method::default(), max_step, rest, 0.0).unwrap();
+    it.advance(MAX_SUBSTEPS * max_step, &rest).unwrap();
+    assert!((it.time() - 1.0).abs() < 1e-12);
+    let before = it.state().clone();
+    let e = it.advance((MAX_SUBSTEPS + 1.0) * max_step, &rest).unwrap_err().to_string();
+    assert!(e.contains("1.000001e6 sub-steps") && e.contains("more than the 1e6 allowed"), "{e}");
+    assert_eq!(it.state(), &before);
 }

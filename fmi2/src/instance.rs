@@ -191,7 +191,9 @@ macro_rules! arg {
     ($self:ident, $f:expr, $opt:expr, $name:literal) => {
         match $opt {
             Some(x) => x,
-            None => return $self.fail($f, Status::Error, concat!("argument ", $name, " must not be NULL")),
+            None => {
+                return $self.fail($f, Status::Error, concat!("argument ", $name, " must not be NULL or misaligned"))
+            }
         }
     };
 }
@@ -1548,7 +1550,7 @@ mod tests {
         assert_eq!(i.get_real(Some(&[]), o(&mut [])), Status::Ok);
         assert_eq!(i.set_real(Some(&[]), Some(&[])), Status::Ok);
         assert_eq!(i.get_real(None, o(&mut [0.0])), Status::Error);
-        assert_eq!(last(&log), "fmi2GetReal: argument vr[] must not be NULL");
+        assert_eq!(last(&log), "fmi2GetReal: argument vr[] must not be NULL or misaligned");
     }
 
     #[test]
@@ -1703,7 +1705,7 @@ mod tests {
         );
         let (mut i, log) = ready();
         assert_eq!(i.set_debug_logging(true, None), Status::Error);
-        assert_eq!(last(&log), "fmi2SetDebugLogging: argument categories[] must not be NULL");
+        assert_eq!(last(&log), "fmi2SetDebugLogging: argument categories[] must not be NULL or misaligned");
         let (mut i, _) = ready();
         assert_eq!(i.set_debug_logging(true, Some(&[])), Status::Ok);
         assert!(i.logger.is_enabled("logModel"));

@@ -512,26 +512,38 @@ fn argument_checks() {
         let vr = [Y];
         assert_eq!(fmi2GetReal(f.c, vr.as_ptr(), 1, ptr::null_mut()), fmi2Error);
     }
-    assert_eq!(f.last(), "fmi2GetReal: argument value[] must not be NULL");
+    assert_eq!(f.last(), "fmi2GetReal: argument value[] must not be NULL or misaligned");
     let f = running(0.5, 1.0);
     // SAFETY: as above.
     unsafe {
         let v = [1.0];
         assert_eq!(fmi2SetReal(f.c, ptr::null(), 1, v.as_ptr()), fmi2Error);
     }
-    assert_eq!(f.last(), "fmi2SetReal: argument vr[] must not be NULL");
+    assert_eq!(f.last(), "fmi2SetReal: argument vr[] must not be NULL or misaligned");
+    // A misaligned array (a u32 array starting at an odd byte address) is refused like NULL,
+    // never read through a misaligned reference.
+    let f = running(0.5, 1.0);
+    let bytes = [0u8; 16];
+    let odd = bytes.as_ptr().wrapping_add(if bytes.as_ptr().align_offset(4) == 0 { 1 } else { 0 });
+    assert!(!odd.cast::<u32>().is_aligned());
+    let mut out = [0.0f64; 1];
+    // SAFETY: the pointer is misaligned on purpose; the layer must refuse it without reading.
+    unsafe {
+        assert_eq!(fmi2GetReal(f.c, odd.cast(), 1, out.as_mut_ptr()), fmi2Error);
+    }
+    assert_eq!(f.last(), "fmi2GetReal: argument vr[] must not be NULL or misaligned");
     let f = running(0.5, 1.0);
     // SAFETY: a NULL output pointer for the status value.
     unsafe {
         assert_eq!(fmi2GetRealStatus(f.c, fmi2LastSuccessfulTime, ptr::null_mut()), fmi2Error);
     }
-    assert_eq!(f.last(), "fmi2GetRealStatus: argument value must not be NULL");
+    assert_eq!(f.last(), "fmi2GetRealStatus: argument value must not be NULL or misaligned");
     let f = running(0.5, 1.0);
     // SAFETY: a NULL FMU-state output pointer.
     unsafe {
         assert_eq!(fmi2GetFMUstate(f.c, ptr::null_mut()), fmi2Error);
     }
-    assert_eq!(f.last(), "fmi2GetFMUstate: argument FMUstate must not be NULL");
+    assert_eq!(f.last(), "fmi2GetFMUstate: argument FMUstate must not be NULL or misaligned");
     // A NULL instance is an error too (nobody to log to).
     // SAFETY: NULL is handled without being dereferenced.
     unsafe {

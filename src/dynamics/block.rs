@@ -392,6 +392,38 @@ mod tests {
         assert!(PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &a)).is_none());
     }
 
+    /// Tiny (but regular) diagonal blocks under O(1) couplings: the unpivoted block elimination
+    /// grows the Schur complements by 1e12, and the residual check refuses the factorisation
+    /// (the ring then falls back to faer's pivoting sparse LU, which solves the system).
+    #[test]
+    fn an_inaccurate_elimination_is_refused_and_the_pivoting_lu_solves_it() {
+        let nodes = 8;
+        let layout = Arc::new(BlockCyclic::new(nodes));
+        let mut a = layout.zeros();
+        for (k, v) in a.values.iter_mut().enumerate() {
+            *v = ((k * 37 % 11) as f64 - 5.0) / 7.0 + 0.1;
+        }
+        for i in 0..nodes {
+            let d = layout.block(i, i);
+            for r in 0..DOF {
+                for c in 0..DOF {
+                    a.values[d[DOF * r + c]] = if r == c { 1e-12 } else { 0.0 };
+                }
+            }
+        }
+        let blocks = BlockCyclicMat::from_csc(&layout, &a);
+        let Err(e) = BlockCyclicLu::factor(&blocks) else { panic!("the growth must be detected") };
+        let e = e.to_string();
+        assert!(e.contains("block LU inaccurate"), "{e}");
+        let x: Vec<f64> = (0..3 * nodes).map(|i| (i as f64 * 0.3).cos()).collect();
+        let mut b = vec![0.0; 3 * nodes];
+        a.mul_vec(&x, &mut b);
+        let mut lu = crate::sparse::SparseLu::new(&a).unwrap();
+        lu.solve_in_place(&mut b).unwrap();
+        let err = x.iter().zip(&b).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);
+        assert!(err < 1e-10, "pivoting LU error {err:e}");
+    }
+
     #[test]
     fn singular_blocks_are_reported() {
         let layout = Arc::new(BlockCyclic::new(6));
