@@ -2,4 +2,6 @@
 //! (see `ringtire_robustness::fuzz`); a broken promise of the FMU panics and is reported.
 #![no_main]
 
-libfuzzer_sys::fuzz_target!(|data: &[u8]| ringtire_robustness::fuzz::run(data));
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    ringtire_robustness::fuzz::run(data);
+});

@@ -155,7 +155,39 @@ struct Slot {
 }
 
 /// The harness state of one execution.
+/// What a run did: the evidence that a harness exercised the FMU (a harness that stopped
+/// calling it would still keep every promise).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Instances created.
+    pub instances: usize,
+    /// fmi2Instantiate calls refused (with a wrong argument).
+    pub refused_instantiations: usize,
+    /// FMI calls on instances, by returned status (fmi2OK .. fmi2Pending).
+    pub statuses: [usize; 6],
+    /// Calls of every function with a NULL component.
+    pub null_component_rounds: usize,
+}
+
+impl Stats {
+    /// FMI calls on instances.
+    pub fn calls(&self) -> usize {
+        self.statuses.iter().sum()
+    }
+
+    /// Adds another run's counts.
+    pub fn add(&mut self, o: &Stats) {
+        self.instances += o.instances;
+        self.refused_instantiations += o.refused_instantiations;
+        self.null_component_rounds += o.null_component_rounds;
+        for (a, b) in self.statuses.iter_mut().zip(o.statuses) {
+            *a += b;
+        }
+    }
+}
+
 struct Harness<'a> {
+    stats: Stats,
     r: Reader<'a>,
     slots: [Option<Slot>; 3],
     blobs: Vec<Vec<u8>>,
@@ -230,10 +262,12 @@ impl Harness<'_> {
         match Instance::instantiate_raw(&args) {
             Ok(inst) => {
                 assert!(valid, "instantiated with {args:?}");
+                self.stats.instances += 1;
                 self.slots[k] = Some(Slot { inst, states: Vec::new(), time: 0.0 });
             }
             Err(log) => {
                 assert!(!valid, "a valid fmi2Instantiate failed: {log:#?}");
+                self.stats.refused_instantiations += 1;
                 if args.functions {
                     assert!(log.iter().any(|m| m.status == Status::Error), "refused without a message");
                 }
@@ -458,6 +492,7 @@ impl Harness<'_> {
         };
         let log = slot.inst.take_messages();
         check(what, &name, s, &log);
+        self.stats.statuses[s as usize] += 1;
         self.slots[k] = Some(slot);
     }
 
@@ -513,9 +548,10 @@ impl Harness<'_> {
     }
 }
 
-/// Runs the calls encoded in `data`; panics on a broken promise.
-pub fn run(data: &[u8]) {
+/// Runs the calls encoded in `data`; panics on a broken promise. Returns what it did.
+pub fn run(data: &[u8]) -> Stats {
     let mut h = Harness {
+        stats: Stats::default(),
         r: Reader { data, pos: 0 },
         slots: [None, None, None],
         blobs: Vec::new(),
@@ -539,10 +575,12 @@ pub fn run(data: &[u8]) {
                 for (what, s) in crate::importer::call_everything_with_a_null_component() {
                     assert_eq!(s, Status::Error, "{what} with a NULL component");
                 }
+                h.stats.null_component_rounds += 1;
             }
             op => {
                 h.call(k, (op - 5) % 25);
             }
         }
     }
+    h.stats
 }
