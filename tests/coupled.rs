@@ -184,7 +184,8 @@ fn small_modes(m: &[f64], c: &[Vec<f64>], k: &[Vec<f64>]) -> Vec<faer::c64> {
 /// Closed forms for the coupled modes. The body mode is that of the 2-DOF quarter car on the
 /// tyre's static vertical stiffness k_v in series with kContact, 1 / kt = 1 / k_v + 1 / kContact
 /// (the ring's own modes are above 80 Hz, so it acts as a massless spring there): frequency and
-/// damping ratio within 1e-3 (measured 6.5e-6 and 6e-6). The wheel hop needs the ring's mass:
+/// damping ratio within 1e-4 (measured 6.5e-6 and 6e-6; the issue asks for 1e-3). The wheel hop
+/// needs the ring's mass:
 /// the 3-DOF estimate hangs the ring's rigid mass 2 pi R rho A on the sidewall stiffness
 /// S = pi R (kR + kTheta) under the hub and on the rest of k_v (1 / kb = 1 / k_v - 1 / S) in series
 /// with kContact; its frequency is within 0.3 % (measured 17.669 against 17.655 Hz, 8e-4; the
@@ -221,8 +222,8 @@ fn coupled_modes_match_the_quarter_car_closed_forms() {
         f(&three[1]),
         f(&two[1])
     );
-    assert!((f(&lambdas[0]) / f(&two[0]) - 1.0).abs() < 1e-3);
-    assert!((zeta(&lambdas[0]) / zeta(&two[0]) - 1.0).abs() < 1e-3);
+    assert!((f(&lambdas[0]) / f(&two[0]) - 1.0).abs() < 1e-4);
+    assert!((zeta(&lambdas[0]) / zeta(&two[0]) - 1.0).abs() < 1e-4);
     assert!((f(&lambdas[1]) / f(&three[1]) - 1.0).abs() < 3e-3);
     assert!(f(&two[1]) / f(&lambdas[1]) - 1.0 > 0.01, "the ring's mass lowers the wheel hop");
 }
