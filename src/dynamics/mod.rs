@@ -153,17 +153,6 @@ pub trait LinearSystem: Send + Sync + 'static {
     fn velocity_impulse(&self, _mode: u8, _delta: &Inputs, _dv: &mut [f64]) -> bool {
         false
     }
-    /// y += s C dv with dv the velocity jump of [`LinearSystem::velocity_impulse`] for `delta`
-    /// (the damping force of that jump); `false` with `y` untouched when there is none. The
-    /// default forms dv and multiplies by C; a system may do it in fewer operations.
-    fn impulse_damping_add(&self, mode: u8, delta: &Inputs, s: f64, y: &mut [f64]) -> bool {
-        let mut dv = vec![0.0; self.dim()];
-        if !self.velocity_impulse(mode, delta, &mut dv) {
-            return false;
-        }
-        self.damping_mul_add(mode, s, &dv, y);
-        true
-    }
     /// The inputs jump from `from` to `to` at an instant: v += dv, the velocity jump of the
     /// impulse ([`LinearSystem::velocity_impulse`]), and a += M^-1 (f(to) - f(from) - C dv), the
     /// change of the balance. The default composes the other methods (with scratch vectors); a
@@ -176,7 +165,7 @@ pub trait LinearSystem: Send + Sync + 'static {
         self.forcing_add(mode, -1.0, from, &mut df);
         let mut dv = vec![0.0; n];
         if self.velocity_impulse(mode, &delta, &mut dv) {
-            self.impulse_damping_add(mode, &delta, -1.0, &mut df);
+            self.damping_mul_add(mode, -1.0, &dv, &mut df);
             v.iter_mut().zip(&dv).for_each(|(x, d)| *x += d);
         }
         a.iter_mut().zip(&df).zip(self.mass()).for_each(|((x, d), m)| *x += d / m);
