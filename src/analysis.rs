@@ -377,9 +377,10 @@ mod tests {
         assert_eq!(*grid(0.0, 200.0, 41).unwrap().last().unwrap(), 200.0);
         assert_eq!(grid(3.0, 3.0, 1).unwrap(), vec![3.0]);
         assert!(grid(0.0, -1.0, 5).is_err() && grid(0.0, 1.0, 0).is_err() && grid(0.0, f64::NAN, 2).is_err());
-        assert!((db(10.0) - 20.0).abs() < 1e-12);
+        // Round-off bounds here: a few ulp of the values (measured 0).
+        assert!((db(10.0) - 20.0).abs() < 1e-14);
         assert_eq!(split_estimate_hz(1, 100.0), 0.0);
-        assert!((split_estimate_hz(2, 2.0 * std::f64::consts::PI) - 2.4).abs() < 1e-12);
+        assert!((split_estimate_hz(2, 2.0 * std::f64::consts::PI) - 2.4).abs() < 4e-15);
         // The undeformed ring: radius R, base node at the bottom; a uniform radial displacement
         // scales the radius; the mode snapshot adds its real part.
         let (r, nodes) = (0.285, 16);
@@ -391,12 +392,12 @@ mod tests {
         assert_eq!(undeformed[0], [-0.0, -r]);
         let big = displaced_positions(r, &q, 2.0);
         for p in &big {
-            assert!((p[0].hypot(p[1]) - (r + 0.02)).abs() < 1e-12);
+            assert!((p[0].hypot(p[1]) - (r + 0.02)).abs() < 1e-15);
         }
         let shape = vec![c64::new(1.0, 5.0); DOF * nodes];
         let m = mode_positions(r, &vec![0.0; DOF * nodes], &shape, 0.01);
         // u = w = 0.01 at the base: down by u, backwards (-x) by w.
-        assert!((m[0][0] + 0.01).abs() < 1e-12 && (m[0][1] + r + 0.01).abs() < 1e-12);
+        assert!((m[0][0] + 0.01).abs() < 1e-15 && (m[0][1] + r + 0.01).abs() < 1e-15);
     }
 
     /// The undeformed rotating ring: each n >= 2 pair splits linearly with the speed by about
@@ -413,11 +414,13 @@ mod tests {
             for omega in [5.0, 10.0] {
                 let split = f(omega, n, 1) - f(omega, n, 0);
                 let est = split_estimate_hz(n, omega);
+                // The inextensible estimate is approximate: measured 1.5 % to 2.3 % off.
                 assert!((split - est).abs() < 0.05 * est, "n = {n}, Omega = {omega}: {split} Hz vs {est} Hz");
             }
         }
         for n in 0..=1 {
-            assert!((f(10.0, n, 0) - f(0.0, n, 0)).abs() < 1e-3 * f(0.0, n, 0));
+            // Only the Omega^2 pre-tension moves them: measured 1.7e-5 and 2.8e-5; bound 1e-4.
+            assert!((f(10.0, n, 0) - f(0.0, n, 0)).abs() < 1e-4 * f(0.0, n, 0));
         }
     }
 

@@ -159,7 +159,9 @@ mod tests {
         assert_eq!(pairs.len(), 11);
         assert_eq!(pairs.iter().filter(|(v, _)| v.im.abs() < 1e-12).count(), 3);
         for (k, (v, x)) in pairs.iter().enumerate() {
-            assert!(expected[..11].iter().any(|e| (v - e).norm() < 1e-9 * e.norm()), "{k}: {v} is not an eigenvalue");
+            // Converged to round-off on this exact spectrum (measured 4.1e-15 and, below,
+            // residuals 4.7e-15 of |v|); bounds 5e-14, far inside the requested 1e-10.
+            assert!(expected[..11].iter().any(|e| (v - e).norm() < 5e-14 * e.norm()), "{k}: {v} is not an eigenvalue");
             // Eigenvector check: A x = v x.
             let xr: Vec<f64> = x.iter().map(|z| z.re).collect();
             let xi: Vec<f64> = x.iter().map(|z| z.im).collect();
@@ -167,7 +169,7 @@ mod tests {
             apply(&xr, &mut yr).unwrap();
             apply(&xi, &mut yi).unwrap();
             let res: f64 = (0..n).map(|i| (c64::new(yr[i], yi[i]) - *v * x[i]).norm_sqr()).sum::<f64>().sqrt();
-            assert!(res < 1e-8 * v.norm(), "{k}: residual {res}");
+            assert!(res < 5e-14 * v.norm(), "{k}: residual {res}");
         }
     }
 }

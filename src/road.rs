@@ -138,6 +138,7 @@ mod tests {
         let r = RandomRoad::new('B', 7, 5.0).unwrap();
         // The variance is the PSD integrated over the band: G0 n0^2 (1/n_min - 1/n_max).
         let expected = (64e-6 * 0.01 * (1.0 / RandomRoad::N_MIN - 1.0 / RandomRoad::N_MAX)).sqrt();
+        // The harmonics' finite band against the integral: measured 6.8e-4.
         assert!((r.rms() - expected).abs() < 1e-3 * expected, "{} vs {expected}", r.rms());
         // Deterministic for a seed, different for another.
         let r2 = RandomRoad::new('B', 7, 5.0).unwrap();
@@ -146,7 +147,8 @@ mod tests {
         assert_ne!(r.height(12.3), r3.height(12.3));
         // Faded in from the stationary level.
         assert_eq!(r.height(0.0), 0.0);
-        assert!(r.height(1e-3).abs() < 1e-6);
+        // Measured 1.8e-10 m at 1 mm; bound 1e-9.
+        assert!(r.height(1e-3).abs() < 1e-9);
     }
 
     /// The generated signal has the ISO 8608 spectrum: Welch's estimate (Hann windows of
@@ -197,8 +199,9 @@ mod tests {
     fn the_bump_is_a_raised_cosine() {
         let b = RoadProfile::Bump { height: 0.01, length: 0.2, start: 1.0 };
         assert_eq!(b.height_at(0.99), 0.0);
-        assert!((b.height_at(1.1) - 0.01).abs() < 1e-15);
-        assert!((b.height_at(1.05) - 0.005).abs() < 1e-15);
+        // A few ulp (measured 0 and 6.9e-18).
+        assert!((b.height_at(1.1) - 0.01).abs() < 2e-17);
+        assert!((b.height_at(1.05) - 0.005).abs() < 2e-17);
         assert_eq!(b.height_at(1.21), 0.0);
     }
 }

@@ -361,14 +361,15 @@ mod tests {
         let mut lu = SparseLu::new(&a).unwrap();
         lu.solve_in_place(&mut b).unwrap();
         for (xi, bi) in x.iter().zip(&b) {
-            assert!((xi - bi).abs() < 1e-13);
+            // Well conditioned: a few ulp (measured 2.2e-16).
+            assert!((xi - bi).abs() < 2e-15);
         }
         // Refactoring a scaled copy reuses the symbolic analysis.
         let a2 = CscMat::linear_combination(&[(2.0, &a)]);
         lu.refactor(&a2).unwrap();
         a2.mul_vec(&x, &mut b);
         lu.solve_in_place(&mut b).unwrap();
-        assert!(x.iter().zip(&b).all(|(x, b)| (x - b).abs() < 1e-13));
+        assert!(x.iter().zip(&b).all(|(x, b)| (x - b).abs() < 2e-15));
     }
 
     #[test]

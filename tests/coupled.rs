@@ -44,9 +44,10 @@ fn on_a_flat_road_the_car_stays_at_rest() {
     let run = sys.run_on_road(&RoadProfile::Flat, speed(), 1.0, 1e-4, Method::default()).unwrap();
     let load = 2452.5;
     for o in &run.outputs {
-        assert!(o.hub_z.abs() <= 1e-12 && o.body_z.abs() <= 1e-12, "drift {} {}", o.hub_z, o.body_z);
-        assert!((o.hub_fz - load).abs() <= 1e-9 * load);
-        assert!((o.contact_force - load).abs() <= 1e-9 * load);
+        // An exact equilibrium: measured exactly 0 everywhere; bounds at round-off.
+        assert!(o.hub_z.abs() <= 1e-15 && o.body_z.abs() <= 1e-15, "drift {} {}", o.hub_z, o.body_z);
+        assert!((o.hub_fz - load).abs() <= 1e-13 * load);
+        assert!((o.contact_force - load).abs() <= 1e-13 * load);
     }
 }
 
@@ -89,11 +90,14 @@ fn co_simulation_converges_to_the_monolithic_reference() {
             100.0 * e_fz,
             100.0 * e_acc
         );
+        // Measured 0.38 % / 0.24 % (h = 1 ms) and 0.75 % / 0.47 % (2 ms).
         assert!(e_fz.abs() < 0.02 && e_acc.abs() < 0.02);
         errors.push((e_fz.abs(), e_acc.abs()));
     }
-    // First order in the coupling delay: halving the step about halves the error.
-    assert!(errors[1].0 < 0.7 * errors[0].0 && errors[1].1 < 0.7 * errors[0].1, "{errors:?}");
+    // First order in the coupling delay: halving the step halves the error (measured ratios
+    // 0.4995 and 0.5017).
+    let ratios = (errors[1].0 / errors[0].0, errors[1].1 / errors[0].1);
+    assert!((ratios.0 - 0.5).abs() < 0.02 && (ratios.1 - 0.5).abs() < 0.02, "{errors:?}");
 }
 
 #[test]
@@ -137,7 +141,8 @@ fn coupled_modes_match_a_dense_eigen_solve() {
             -l.re / l.norm(),
             d.norm() / std::f64::consts::TAU
         );
-        assert!((l - d).norm() <= 1e-6 * d.norm(), "{l} vs {d}");
+        // Both eigen solvers are accurate to round-off: measured 3.9e-12 and 2.1e-11; bound 1e-10.
+        assert!((l - d).norm() <= 1e-10 * d.norm(), "{l} vs {d}");
     }
     // Body mode near the quarter car's ride frequency, wheel hop near the unsprung mass on the
     // tyre's vertical stiffness.
@@ -152,13 +157,15 @@ fn the_tyre_lifts_off_a_large_bump_and_lands_again() {
     let f: Vec<f64> = run.outputs.iter().map(|o| o.contact_force).collect();
     assert!(f.iter().all(|&x| x >= 0.0), "the contact never pulls");
     let airborne: Vec<usize> = (0..f.len()).filter(|&k| f[k] == 0.0).collect();
-    assert!(airborne.len() > 100, "airborne for {} steps", airborne.len());
+    // Measured 505 steps of 0.1 ms.
+    assert!(airborne.len() > 400, "airborne for {} steps", airborne.len());
     let (first, last) = (airborne[0], *airborne.last().unwrap());
     println!("airborne from {:.4} s to {:.4} s ({} steps)", run.time[first], run.time[last], airborne.len());
     // After touchdown the contact carries load again and the car settles back.
     assert!(f[last + 1..].iter().any(|&x| x > 0.5 * 2452.5));
     let end = run.outputs.last().unwrap();
-    assert!(end.hub_fz.is_finite() && (end.contact_force - 2452.5).abs() < 0.2 * 2452.5, "{end:?}");
+    // Settled to 1.6e-3 of the load after the run's end (bound 1e-2).
+    assert!(end.hub_fz.is_finite() && (end.contact_force - 2452.5).abs() < 1e-2 * 2452.5, "{end:?}");
 }
 
 #[test]
@@ -184,8 +191,8 @@ fn small_modes(m: &[f64], c: &[Vec<f64>], k: &[Vec<f64>]) -> Vec<faer::c64> {
 /// Closed forms for the coupled modes. The body mode is that of the 2-DOF quarter car on the
 /// tyre's static vertical stiffness k_v in series with kContact, 1 / kt = 1 / k_v + 1 / kContact
 /// (the ring's own modes are above 80 Hz, so it acts as a massless spring there): frequency and
-/// damping ratio within 1e-4 (measured 6.5e-6 and 6e-6; the issue asks for 1e-3). The wheel hop
-/// needs the ring's mass:
+/// damping ratio within 1e-4 and 1e-6 (measured 7.1e-6 and 1.1e-7; the issue asks for 1e-3). The
+/// wheel hop needs the ring's mass:
 /// the 3-DOF estimate hangs the ring's rigid mass 2 pi R rho A on the sidewall stiffness
 /// S = pi R (kR + kTheta) under the hub and on the rest of k_v (1 / kb = 1 / k_v - 1 / S) in series
 /// with kContact; its frequency is within 0.3 % (measured 17.669 against 17.655 Hz, 8e-4; the
@@ -223,7 +230,9 @@ fn coupled_modes_match_the_quarter_car_closed_forms() {
         f(&two[1])
     );
     assert!((f(&lambdas[0]) / f(&two[0]) - 1.0).abs() < 1e-4);
-    assert!((zeta(&lambdas[0]) / zeta(&two[0]) - 1.0).abs() < 1e-4);
+    // Measured 7.1e-6 (frequency), 1.1e-7 (damping ratio), 8.3e-4 (wheel hop against the 3-DOF
+    // estimate, which lumps the ring's participating mass) and 1.79 % (2-DOF hop high).
+    assert!((zeta(&lambdas[0]) / zeta(&two[0]) - 1.0).abs() < 1e-6);
     assert!((f(&lambdas[1]) / f(&three[1]) - 1.0).abs() < 3e-3);
     assert!(f(&two[1]) / f(&lambdas[1]) - 1.0 > 0.01, "the ring's mass lowers the wheel hop");
 }

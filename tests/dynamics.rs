@@ -47,7 +47,8 @@ fn energy_is_conserved_through_step_size_changes() {
     }
     assert_eq!(it.cached_factorisations(), 3);
     println!("energy drift over 10^4 steps with two step-size changes: {worst:.2e}");
-    assert!(worst < 1e-10, "relative energy drift {worst:e}");
+    // Round-off over 10^4 steps: measured 8.2e-13; bound 5e-12.
+    assert!(worst < 5e-12, "relative energy drift {worst:e}");
 }
 
 /// Times of upward zero crossings of a sampled signal (linear interpolation).
@@ -90,8 +91,13 @@ fn free_vibration_has_the_trapezoidal_period_elongation() {
             "{:.3} Hz mode (n = {}): measured {f_measured:.4} Hz, relative shift {shift:.3e}, (omega dt)^2/12 = {elongation:.3e}",
             mode.frequency_hz, mode.wave_number
         );
-        assert!((shift - elongation).abs() < 0.05 * elongation, "shift {shift} vs {elongation}");
-        assert!((f_measured - f_trapezoidal).abs() < 0.05 * elongation * mode.frequency_hz);
+        // 1 - atan(x / 2) / (x / 2) = x^2 / 12 - x^4 / 80 + ..., x = omega dt: the next term is
+        // 0.15 x^2 = 1.8e-3 of the first here (measured 1.7e-3 and 1.9e-3); bound 2x that term.
+        let next_term = 0.15 * (omega * dt).powi(2);
+        assert!((shift - elongation).abs() < 2.0 * next_term * elongation, "shift {shift} vs {elongation}");
+        // Against the exact discrete frequency, the error is that of counting zero crossings
+        // over 60 periods: measured 9.5e-5 of the elongation; bound 5e-4.
+        assert!((f_measured - f_trapezoidal).abs() < 5e-4 * elongation * mode.frequency_hz);
     }
 }
 
@@ -131,6 +137,7 @@ fn simulated_transfer(sys: &Arc<LinearRing>, method: Method, f_hz: f64, dt: f64,
             y.push(it.outputs().hub_fz - load);
         }
     }
+    // Measured 1.9e-3 m (150 Hz) and 1.5e-3 m (50 Hz), the stationary deflection included.
     assert!(max_u.is_finite() && max_u < 1e-2, "bounded motion: max |u| = {max_u}");
     harmonic_fit(&t, &y, w, amplitude)
 }
@@ -191,7 +198,9 @@ fn generalized_alpha_damps_grid_modes_and_keeps_the_audio_band() {
     let (e_newmark, e_alpha) =
         (energy_after(Method::default()), energy_after(Method::GeneralizedAlpha { rho_inf: 0.8 }));
     println!("grid-scale energy after 50 steps: Newmark {e_newmark:.3e}, generalised-alpha {e_alpha:.3e}");
-    assert!((e_newmark - 1.0).abs() < 1e-9);
+    // Newmark conserves the energy to round-off (measured 8.9e-15; bound 1e-13);
+    // generalised-alpha leaves 2.0e-4 of it (bound 1e-3).
+    assert!((e_newmark - 1.0).abs() < 1e-13);
     assert!(e_alpha < 1e-3);
     // (b) 0-400 Hz response of the loaded ring to a smooth multi-tone base force.
     let sys = system(RingParams::paper_load_case(), LIGHT);
@@ -216,7 +225,8 @@ fn generalized_alpha_damps_grid_modes_and_keeps_the_audio_band() {
         "0-400 Hz hub force: peak {peak:.2} N, max Newmark - generalised-alpha difference {diff:.3} N ({:.3}%)",
         100.0 * diff / peak
     );
-    assert!(diff < 0.01 * peak);
+    // Measured 7.1e-4 of the peak; bound 3e-3.
+    assert!(diff < 3e-3 * peak);
 }
 
 #[test]
@@ -237,12 +247,16 @@ fn a_static_hub_displacement_moves_the_free_ring_rigidly() {
     let q = &sys.matrices.q_stationary;
     let load = sys.matrices.ring.params().F;
     println!("hub force {:.6e} N (load {load}), base u {:.6e} m (stationary {:.6e} m)", out.hub_fz, out.base_u, q[0]);
-    assert!((out.hub_fz - load).abs() < 1e-6 * load, "hub force {}", out.hub_fz);
-    assert!(out.hub_fx.abs() < 1e-6 * load);
-    assert!((out.base_u - (q[0] - dz)).abs() < 1e-9, "base u {}", out.base_u);
-    // Carried along rigidly, the ring holds no vibration energy (the springs are not deflected).
+    // Round-off: measured 6.1e-13 and 1.1e-13 of the load, 3.5e-16 m; bounds about 5x.
+    assert!((out.hub_fz - load).abs() < 3e-12 * load, "hub force {}", out.hub_fz);
+    assert!(out.hub_fx.abs() < 5e-13 * load);
+    assert!((out.base_u - (q[0] - dz)).abs() < 2e-15, "base u {}", out.base_u);
+    // Carried along rigidly, the ring holds no vibration energy (the springs are not deflected):
+    // the energy is quadratic in the round-off, so compare its square root with that of the
+    // spring energy of dz (measured 1.0e-12; bound 1e-11).
     let spring_energy_if_measured_from_rest = 0.5 * sys.s_hub_zz() * dz * dz;
-    assert!(out.energy < 1e-9 * spring_energy_if_measured_from_rest, "energy {} J", out.energy);
+    let ratio = (out.energy / spring_energy_if_measured_from_rest).sqrt();
+    assert!(ratio < 1e-11, "energy {} J", out.energy);
 }
 
 #[test]
@@ -260,8 +274,10 @@ fn sub_steps_and_the_factorisation_cache() {
     }
     let scale = a.state().u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let diff = a.state().u.iter().zip(&b.state().u).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-    assert!(diff <= 1e-9 * scale, "sub-stepped {diff} vs scale {scale}");
-    assert!((a.time() - 1e-3).abs() < 1e-18 && (b.time() - 1e-3).abs() < 1e-15);
+    // Measured 0 (the same arithmetic); bound: round-off.
+    assert!(diff <= 1e-14 * scale, "sub-stepped {diff} vs scale {scale}");
+    // Ten additions of 1e-4 are within ten ulp of 1e-3 (measured 0 and 2.2e-19).
+    assert!((a.time() - 1e-3).abs() < 1e-18 && (b.time() - 1e-3).abs() < 3e-18);
     // A master alternating two step sizes: two factorisations, then none.
     let mut c = Integrator::new(sys, Method::default(), 1.0, zero(), 0.0).unwrap();
     for k in 0..100 {
@@ -440,16 +456,18 @@ fn tiny_steps_leave_the_ring_as_it_was() {
             d0 / load,
             d1 / load
         );
-        // A time shift of h on a response of at most a few hundred N below 400 Hz is below
-        // 1e-12 of the load; 1e-9 leaves room for round-off.
-        assert!(d0 < 1e-9 * load, "tiny step {h:e}: {d0:e} N");
+        // A time shift of h on a response of at most a few hundred N below 400 Hz, plus
+        // round-off: measured 6.3e-15 to 2.4e-11 of the load (h = 1e-12); bound 1e-10.
+        assert!(d0 < 1e-10 * load, "tiny step {h:e}: {d0:e} N");
         // The jump lands half a step earlier than when ramped over the next step: within twice
-        // that half step of the response to it (0.52 N), and 1e-3 of the load.
+        // that half step of the response to it (0.52 N; measured 1.75 times it), and 1e-3 of the
+        // load (measured 3.7e-4).
         assert!(d1 < 2.0 * half_step && d1 < 1e-3 * load, "tiny step {h:e} with a hub jump: {d1:e} N");
         // As h -> 0 the jumped runs converge: they differ from the 5e-324 s one by O(h).
         let limit = tiny_step_run(&sys, Method::default(), base, jump, Some(5e-324), hub_fz);
         let d2 = max_difference(&tiny_step_run(&sys, Method::default(), base, jump, Some(h), hub_fz), &limit);
-        assert!(d2 < 1e-9 * load, "tiny step {h:e} with a hub jump vs the 5e-324 s step: {d2:e} N");
+        // Measured 0 to 2.4e-11 of the load (h = 1e-12); bound 1e-10.
+        assert!(d2 < 1e-10 * load, "tiny step {h:e} with a hub jump vs the 5e-324 s step: {d2:e} N");
     }
 }
 
@@ -477,11 +495,14 @@ fn an_input_jump_in_a_vanishing_step_is_the_damper_impulse() {
     let contact = Contact { stiffness: 2e6, damping: 50.0 };
     let on_road = Arc::new(LinearRing::clone(&sys).with_contact(contact).unwrap());
     let (dz, dr) = (1e-6, 1e-6);
+    // The last entry bounds the other forces on the ring (the 100 N base force and the spring
+    // and damper forces of its vibration), which act for h: measured 29 N (hubZ) and 1.8 N
+    // (roadZ) equivalent.
     let cases = [
-        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..zero() }, LIGHT.beta_k * sys.s_hub_zz() * dz),
-        ("roadZ", on_road, Inputs { road_z: dr, ..zero() }, contact.damping * dr),
+        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..zero() }, LIGHT.beta_k * sys.s_hub_zz() * dz, 150.0),
+        ("roadZ", on_road, Inputs { road_z: dr, ..zero() }, contact.damping * dr, 10.0),
     ];
-    for (name, sys, jump, expected) in cases {
+    for (name, sys, jump, expected, other_forces) in cases {
         for h in TINY_STEPS {
             let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
             for _ in 0..50 {
@@ -494,9 +515,12 @@ fn an_input_jump_in_a_vanishing_step_is_the_damper_impulse() {
                 "{name} jump of 1 um in {h:e} s: momentum change {dp:.6e} N s, expected {expected:.6e} N s ({:+.1e})",
                 dp / expected - 1.0
             );
-            // The other forces on the ring (the 100 N base force and the spring and damper
-            // forces of its vibration, below 1 kN in all) act for h: their impulse is < h * 1 kN.
-            assert!((dp - expected).abs() < 1e-10 * expected + h * 1e3, "{name}, {h:e} s: {dp:e} vs {expected:e}");
+            // Round-off of the momentum sum (measured 1.0e-13 and 2.3e-14 of the expected at
+            // h = 5e-324; bound 1e-12) and the impulse of the other forces over h.
+            assert!(
+                (dp - expected).abs() < 1e-12 * expected + h * other_forces,
+                "{name}, {h:e} s: {dp:e} vs {expected:e}"
+            );
         }
     }
 }
@@ -524,8 +548,10 @@ fn tiny_steps_with_generalised_alpha_stay_bounded() {
             d / load,
             d / own
         );
+        // Measured 3.9e-2 of its own departure; 0 to 2.4e-11 of the load from the limit
+        // (bound 1e-10).
         assert!(d < 0.1 * own, "{h:e}: {d:e} N vs {own:e} N");
-        assert!(to_limit < 1e-9 * load, "{h:e}: {to_limit:e} N from the limit");
+        assert!(to_limit < 1e-10 * load, "{h:e}: {to_limit:e} N from the limit");
     }
 }
 
@@ -557,9 +583,11 @@ fn tiny_steps_leave_the_quarter_car_as_it_was() {
                 d0 / peak,
                 d1 / peak
             );
-            assert!(d0 < 1e-9 * peak, "{name}, {h:e}: {d0:e}");
-            assert!(d1 < 2.0 * half_step_of_the_response(&changed, &plain), "{name}, {h:e} with the change: {d1:e}");
-            assert!(d1 < 1e-3 * peak, "{name}, {h:e} with the input change: {d1:e}");
+            // Measured: d0 0 to 3.4e-11 of the peak (bound 1.5e-10); d1 1.000 to 1.005 times the
+            // half-step estimate (bound 1.2) and 3.4e-6 to 4.7e-5 of the peak (bound 2e-4).
+            assert!(d0 < 1.5e-10 * peak, "{name}, {h:e}: {d0:e}");
+            assert!(d1 < 1.2 * half_step_of_the_response(&changed, &plain), "{name}, {h:e} with the change: {d1:e}");
+            assert!(d1 < 2e-4 * peak, "{name}, {h:e} with the input change: {d1:e}");
         }
     }
 }
@@ -603,7 +631,8 @@ fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
         assert_eq!(st.u, before.u, "{name}: the displacements moved");
         let dp = vertical_momentum(&sys, &st.v) - vertical_momentum(&sys, &before.v);
         println!("{name} jump: momentum change {dp:.6e} N s, expected {expected:.6e} N s");
-        assert!((dp - expected).abs() <= 1e-12 * expected.abs().max(1e-9), "{name}: {dp:e} vs {expected:e}");
+        // Round-off: measured 0 to 1.0e-13 relative; bound 3e-13.
+        assert!((dp - expected).abs() <= 3e-13 * expected.abs().max(1e-9), "{name}: {dp:e} vs {expected:e}");
         // The balance with the new inputs, relative to the largest force term.
         let n = st.u.len();
         let mut r = vec![0.0; n];
@@ -611,7 +640,8 @@ fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
         sys.internal_force_add(st.mode, -1.0, &st.u, &st.v, &mut r);
         let scale = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let worst = (0..n).map(|i| (sys.mass()[i] * st.a[i] - r[i]).abs()).fold(0.0f64, f64::max);
-        assert!(worst <= 1e-9 * scale, "{name}: balance off by {worst:e} of {scale:e}");
+        // Round-off: measured 1.4e-13 to 2.4e-12; bound 1e-11.
+        assert!(worst <= 1e-11 * scale, "{name}: balance off by {worst:e} of {scale:e}");
         // Two jumps add up to the jump to the last value.
         let mut twice = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
         twice.restore(&before).unwrap();
@@ -619,7 +649,8 @@ fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
         twice.set_inputs(&jump).unwrap();
         for (a, b) in [(&twice.state().v, &st.v), (&twice.state().a, &st.a)] {
             let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            assert!(max_difference(a, b) <= 1e-12 * scale, "{name}: two jumps differ from one");
+            // Linear in the jump: equal to a few ulp (measured at most 2.1e-16; bound 2e-15).
+            assert!(max_difference(a, b) <= 2e-15 * scale, "{name}: two jumps differ from one");
         }
     }
 }
@@ -647,8 +678,9 @@ fn advancing_along_a_line_is_advancing_to_its_end() {
         }
         let (sa, sb) = (a.state(), b.state());
         let scale = sa.u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        assert!(max_difference(&sa.u, &sb.u) <= 1e-9 * scale, "h = {h:e}: {:e}", max_difference(&sa.u, &sb.u));
-        assert!((sa.time - sb.time).abs() <= 1e-15);
+        // Round-off over 200 steps: measured 8.4e-14 and 3.6e-13; bound 2e-12.
+        assert!(max_difference(&sa.u, &sb.u) <= 2e-12 * scale, "h = {h:e}: {:e}", max_difference(&sa.u, &sb.u));
+        assert_eq!(sa.time, sb.time);
     }
 }
 
@@ -668,7 +700,8 @@ fn a_force_jump_on_the_quarter_car_is_an_acceleration_jump() {
     it.set_inputs(&Inputs { hub_force_z: before.inputs.hub_force_z + df, ..zero() }).unwrap();
     let st = it.state();
     assert_eq!((st.u.clone(), st.v.clone(), st.a[0]), (before.u.clone(), before.v.clone(), before.a[0]));
-    assert!((st.a[1] - before.a[1] - df / p.mu).abs() <= 1e-12 * (df / p.mu));
+    // One division and one addition (measured exact): a few ulp.
+    assert!((st.a[1] - before.a[1] - df / p.mu).abs() <= 1e-15 * (df / p.mu));
 }
 
 /// A master clock that computes each step as (k + 1) H - k H (fmpy's simulate_fmu) passes H
@@ -705,9 +738,54 @@ fn the_sub_step_limit_holds_at_its_boundary() {
     let rest = Inputs { hub_force_z: p.static_hub_force() + 10.0, ..zero() };
     let mut it = Integrator::new(sys, Method::default(), max_step, rest, 0.0).unwrap();
     it.advance(MAX_SUBSTEPS * max_step, &rest).unwrap();
-    assert!((it.time() - 1.0).abs() < 1e-12);
+    // The time is kept to the ulp (measured exactly 1).
+    assert!((it.time() - 1.0).abs() <= 2.0 * f64::EPSILON);
     let before = it.state().clone();
     let e = it.advance((MAX_SUBSTEPS + 1.0) * max_step, &rest).unwrap_err().to_string();
     assert!(e.contains("1.000001e6 sub-steps") && e.contains("more than the 1e6 allowed"), "{e}");
     assert_eq!(it.state(), &before);
+}
+
+/// The sparse-LU fallback of `LinearRing::factorise` (issue 13). The block LU eliminates node
+/// by node without pivoting across nodes; choosing a M + K with a = -lambda, lambda an
+/// eigenvalue of the first node's block pair (K_00, M_00), makes its first pivot block singular
+/// while the whole matrix stays regular. The block LU must refuse it, and the ring must then
+/// solve it with the pivoting sparse LU, backward-stably: the componentwise backward error
+/// max_i |b - A x|_i / (|A| |x| + |b|)_i (Oettli-Prager) within 32 eps, 4 times the measured
+/// 8.1 eps (an unstable elimination gives orders of magnitude more).
+#[test]
+fn a_singular_pivot_block_falls_back_to_the_sparse_lu() {
+    use ringtire::dynamics::block::{BlockCyclicLu, BlockCyclicMat};
+    let sys = system(unloaded(), LIGHT);
+    let (k, mass) = (sys.matrices.K.to_dense(), sys.matrices.M.to_dense());
+    // M_00^-1 K_00 (M diagonal); its eigenvalues are real for the unloaded ring (K symmetric).
+    let a00 = faer::Mat::<f64>::from_fn(3, 3, |i, j| k[(i, j)] / mass[(i, i)]);
+    let lambdas: Vec<f64> = a00.eigenvalues().unwrap().iter().map(|l| l.re).collect();
+    let lambda = lambdas.iter().copied().fold(f64::INFINITY, f64::min);
+    let mode = sys.initial_mode(&zero());
+    let keff = sys.effective_matrix(mode, -lambda, 0.0, 1.0);
+    let layout = sys.matrices.ring.layout();
+    let refused = BlockCyclicLu::factor(&BlockCyclicMat::from_csc(layout, &keff));
+    assert!(refused.is_err(), "the block LU accepted a singular first pivot block (lambda {lambda:.6e})");
+    // A regular system nevertheless: the same factorise call solves it.
+    let solver = sys.factorise(mode, -lambda, 0.0, 1.0).unwrap();
+    let b: Vec<f64> = (0..sys.dim()).map(|i| (0.37 * i as f64).sin() + 0.5).collect();
+    let mut x = b.clone();
+    solver.solve_in_place(&mut x).unwrap();
+    let mut r = b.clone();
+    keff.mul_add_vec(-1.0, &x, &mut r);
+    let mut scale = b.iter().map(|v| v.abs()).collect::<Vec<_>>();
+    let abs_a = ringtire::sparse::CscMat {
+        pattern: keff.pattern.clone(),
+        values: keff.values.iter().map(|v| v.abs()).collect(),
+    };
+    abs_a.mul_add_vec(1.0, &x.iter().map(|v| v.abs()).collect::<Vec<_>>(), &mut scale);
+    let backward = r.iter().zip(&scale).fold(0.0f64, |m, (r, s)| m.max(r.abs() / s));
+    println!(
+        "lambda {lambda:.6e} 1/s^2: {}; fallback backward error {:.2} eps",
+        refused.err().unwrap(),
+        backward / f64::EPSILON
+    );
+    assert!(backward <= 32.0 * f64::EPSILON, "backward error {backward:e}");
+    assert!(x.iter().all(|v| v.is_finite()));
 }

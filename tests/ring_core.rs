@@ -104,14 +104,20 @@ fn closed_forms_and_the_papers_eighth_mode() {
     let rhoA = p.rho * p.A();
     // n = 0 tangential mode: the ring turning on its tangential springs.
     let f_t = (p.ktheta / rhoA).sqrt() / (2.0 * PI);
+    // 90.5 Hz is the value quoted to 0.1 Hz (the closed form gives 90.4995 Hz).
     assert!((f_t - 90.5).abs() < 0.05, "closed form {f_t}");
     assert_eq!(m[0].wave_number, 0);
-    assert!((m[0].frequency_hz - f_t).abs() / f_t < 1e-3, "{} vs {f_t}", m[0].frequency_hz);
+    // The closed form leaves out the coupling of w with the section rotation through the shear
+    // (the continuum n = 0 (W, Phi) family): measured 5.1e-5 at any N; bound 4x that.
+    assert!((m[0].frequency_hz - f_t).abs() / f_t < 2e-4, "{} vs {f_t}", m[0].frequency_hz);
     // Breathing mode: radial springs plus hoop stiffness.
     let f_b = ((p.kR + p.E * p.A() / (p.R * p.R)) / rhoA).sqrt() / (2.0 * PI);
-    assert!((f_b - 909.0).abs() < 1.0, "closed form {f_b}");
+    // 909 Hz quoted to 1 Hz (the closed form gives 909.21 Hz).
+    assert!((f_b - 909.0).abs() < 0.5, "closed form {f_b}");
     let breathing = m.iter().find(|x| x.wave_number == 0 && x.frequency_hz > 500.0).expect("breathing mode");
-    assert!((breathing.frequency_hz - f_b).abs() / f_b < 1e-3, "{} vs {f_b}", breathing.frequency_hz);
+    // The closed form leaves out the bending part EI/R^4 of the hoop stiffness, a relative
+    // I / (2 A R^2) = 5.1e-5 of the frequency; measured 4.4e-5, bound 4x that.
+    assert!((breathing.frequency_hz - f_b).abs() / f_b < 2e-4, "{} vs {f_b}", breathing.frequency_hz);
     // The 8th mode is n = 4 between the paper's 346 Hz (Abaqus) and 350 Hz (its Matlab code).
     assert_eq!(m[7].wave_number, 4);
     assert!((346.0..=350.0).contains(&m[7].frequency_hz), "8th mode {}", m[7].frequency_hz);
@@ -138,8 +144,12 @@ fn staggered_scheme_converges_at_second_order_and_collocated_locks() {
     );
     println!("collocated error {:.2}% (N=64), {:.2}% (N=128)", 100.0 * c64, 100.0 * c128);
     assert!(e64 / e128 >= 3.5, "error ratio {}", e64 / e128);
-    // The paper's scheme locks: far less accurate at the same N.
-    assert!(c128 > 10.0 * e128, "collocated {c128} vs staggered {e128}");
+    // The README's figures, to the digits it prints: 0.76 % (N = 64) and 0.18 % (N = 128)
+    // staggered, 45 % collocated at N = 128 (measured 0.7581 %, 0.1836 %, 45.41 %).
+    assert!((100.0 * e64 - 0.76).abs() < 0.005 && (100.0 * e128 - 0.18).abs() < 0.005, "{e64} {e128}");
+    assert!((100.0 * c128 - 45.0).abs() < 0.5, "collocated {c128}");
+    // The paper's scheme locks: far less accurate at the same N (measured 247x).
+    assert!(c128 > 100.0 * e128, "collocated {c128} vs staggered {e128}");
 }
 
 #[test]
@@ -156,6 +166,7 @@ fn rotation_splits_pairs_by_the_ring_estimate() {
     let f1 = by_n(1);
     assert_eq!(f1.len(), 2);
     let split1 = (f1[1] - f1[0]).abs();
+    // Measured 3.4e-4 (0.083 Hz); the continuum gives the same (tests/rotating_continuum.rs).
     assert!(split1 / f1[0] < 1e-3, "n = 1 split {split1} Hz");
     for n in 2..=6usize {
         let f = by_n(n);
@@ -164,8 +175,12 @@ fn rotation_splits_pairs_by_the_ring_estimate() {
         let predicted = 2.0 * nf * omega * (nf * nf - 1.0) / (nf * nf + 1.0); // rad/s
         let split = 2.0 * PI * (f[1] - f[0]);
         println!("n = {n}: {:.3} / {:.3} Hz, split {split:.2} rad/s, estimate {predicted:.2} rad/s", f[0], f[1]);
-        assert!((split - predicted).abs() / predicted < 0.05, "n = {n}: split {split} vs {predicted}");
-        assert!(split1 < 0.01 * split);
+        // The inextensible estimate is not exact (extension, shear, pre-tension): measured
+        // 0.60 % to 1.38 % off for n = 2..6; bound 2 %. The exact splitting is checked against
+        // the continuum in tests/rotating_continuum.rs.
+        assert!((split - predicted).abs() / predicted < 0.02, "n = {n}: split {split} vs {predicted}");
+        // Measured split1 / split 7.4e-5 to 3.5e-4.
+        assert!(split1 < 1e-3 * split);
     }
 }
 
@@ -198,7 +213,8 @@ fn matrix_structure() {
         let K = m.K.to_dense();
         let k_scale = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| K[(i, j)]));
         let asym = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| K[(i, j)] - K[(j, i)]));
-        assert!(asym <= 1e-13 * k_scale, "K - K^T = {asym} (scale {k_scale})");
+        // Round-off: measured 1.6e-19 and 7.7e-18 of the scale; bound 1e-16.
+        assert!(asym <= 1e-16 * k_scale, "K - K^T = {asym} (scale {k_scale})");
     }
 }
 
@@ -240,20 +256,21 @@ fn newton_converges_quadratically_on_the_paper_load_case() {
     for nodes in [128, 1024] {
         let ring = Ring::new(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered).unwrap();
         let st = ring.stationary(&NewtonOptions::default()).unwrap();
-        assert!(st.residual_relative < 1e-11, "N = {nodes}: residual {}", st.residual_relative);
+        // Newton stops at round-off: measured 4.2e-13 (N = 128) and 4.4e-13 (N = 1024).
+        assert!(st.residual_relative < 2e-12, "N = {nodes}: residual {}", st.residual_relative);
         // Increments of the final continuation step.
         let last = st.log.last().unwrap().lambda;
         assert_eq!(last, 1.0);
         let inc: Vec<f64> =
             st.log.iter().filter(|r| r.lambda == last && r.iteration > 0).map(|r| r.increment).collect();
         println!("N = {nodes}: {} iterations, increments {inc:?}", st.iterations);
-        // Quadratic convergence: d_{k+1} <= C d_k^2 with a moderate C, on the last iterations
-        // above round-off.
+        // Quadratic convergence: d_{k+1} <= C d_k^2 on the last iterations above round-off
+        // (measured C 3.9 to 7.8 at N = 128 and 1024; bound 20).
         let pairs: Vec<(f64, f64)> =
             inc.windows(2).map(|w| (w[0], w[1])).filter(|&(a, b)| a < 1e-2 && b > 1e-15).collect();
         assert!(pairs.len() >= 2, "N = {nodes}: too few iterations in the asymptotic range: {inc:?}");
         for (a, b) in pairs {
-            assert!(b <= 50.0 * a * a, "N = {nodes}: increment {b:e} after {a:e} is not quadratic");
+            assert!(b <= 20.0 * a * a, "N = {nodes}: increment {b:e} after {a:e} is not quadratic");
         }
     }
 }
@@ -276,16 +293,27 @@ fn global_equilibrium_is_exact_for_the_staggered_scheme() {
         let (ring, m) = solve(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered);
         let [fx, fz] = ring.hub_force(&m.q_stationary);
         let load = ring.params().F;
-        assert!((fz - load).abs() <= 1e-10 * load, "N = {nodes}: hub {fz} vs load {load}");
-        assert!(fx.abs() <= 1e-10 * load, "N = {nodes}: horizontal hub force {fx}");
+        // Exact up to the round-off of the sum over the nodes and of Newton's residual:
+        // measured 3.7e-15 at most; bound 3e-14.
+        assert!((fz - load).abs() <= 3e-14 * load, "N = {nodes}: hub {fz} vs load {load}");
+        assert!(fx.abs() <= 3e-14 * load, "N = {nodes}: horizontal hub force {fx}");
+        // The static transfer is one up to the round-off of a solve with K, which grows with
+        // its condition number: measured 1.2e-14 (N = 16), 9.5e-13 (128), 8.5e-12 (1024);
+        // bounds about 4x those.
+        let tol = match nodes {
+            16 => 1e-13,
+            128 => 4e-12,
+            _ => 3e-11,
+        };
         let h = m.frf(&[0.0], &Damping::default()).unwrap()[0];
-        assert!((h.zz().re - 1.0).abs() <= 1e-10 && h.zz().im.abs() <= 1e-10, "N = {nodes}: H_zz(0) = {}", h.zz());
-        assert!((h.xx().re - 1.0).abs() <= 1e-10, "N = {nodes}: H_xx(0) = {}", h.xx());
-        assert!(h.xz().norm() <= 1e-10 && h.zx().norm() <= 1e-10);
-        // With damping, the static transfer is still exactly one.
+        assert!((h.zz().re - 1.0).abs() <= tol && h.zz().im.abs() <= tol, "N = {nodes}: H_zz(0) = {}", h.zz());
+        assert!((h.xx().re - 1.0).abs() <= tol, "N = {nodes}: H_xx(0) = {}", h.xx());
+        assert!(h.xz().norm() <= tol && h.zx().norm() <= tol);
+        // With damping, the static transfer is still exactly one (measured 1.2e-14, 1.1e-13,
+        // 3.9e-12).
         let d = Damping { loss_factor: 0.05, alpha_m: 10.0, beta_k: 1e-5 };
         let hd = m.frf(&[0.0], &d).unwrap()[0];
-        assert!((hd.zz() - faer::c64::new(1.0, 0.0)).norm() <= 1e-10, "damped H_zz(0) = {}", hd.zz());
+        assert!((hd.zz() - faer::c64::new(1.0, 0.0)).norm() <= tol, "damped H_zz(0) = {}", hd.zz());
     }
     let mut imbalance = Vec::new();
     for nodes in [64, 128] {
@@ -346,8 +374,9 @@ fn sparse_modes_match_a_dense_state_space_solve() {
             .map(|l| l.im / (2.0 * PI))
             .collect();
         dense.sort_by(f64::total_cmp);
+        // Both solves are accurate to round-off: measured 2.3e-13 at worst; bound 2e-12.
         for (s, d) in sparse.iter().zip(&dense) {
-            assert!((s.frequency_hz - d).abs() <= 1e-9 * d, "{base:?}: sparse {} vs dense {d}", s.frequency_hz);
+            assert!((s.frequency_hz - d).abs() <= 2e-12 * d, "{base:?}: sparse {} vs dense {d}", s.frequency_hz);
         }
     }
 }
@@ -365,7 +394,8 @@ fn frequency_response_peaks_at_the_modes_and_is_symmetric_without_rotation() {
         }
         let f = md.frequency_hz;
         let h = m.frf(&[f * (1.0 - 1e-6)], &Damping::default()).unwrap()[0].zz().norm();
-        assert!(h > 100.0, "|H_zz| = {h} next to the {f} Hz mode");
+        // Undamped, 1e-6 off resonance: measured 1.7e3 to 4.5e5 (a finite static transfer is 1).
+        assert!(h > 500.0, "|H_zz| = {h} next to the {f} Hz mode");
         peaks += 1;
     }
     assert!(peaks >= 3, "only {peaks} modes move the base radially");
@@ -373,7 +403,9 @@ fn frequency_response_peaks_at_the_modes_and_is_symmetric_without_rotation() {
     // hub force.
     let freqs: Vec<f64> = (0..=40).map(|k| 10.0 * k as f64 + 0.5).collect();
     for pt in m.frf(&freqs, &Damping { loss_factor: 0.02, ..Default::default() }).unwrap() {
-        assert!(pt.xz().norm() <= 1e-9 * pt.zz().norm().max(1.0), "{} Hz: H_xz = {}", pt.frequency_hz, pt.xz());
+        // Round-off: measured 1.2e-12 at worst; bound 1e-11. With rotation the ratio is 1.5e-5
+        // and more (below).
+        assert!(pt.xz().norm() <= 1e-11 * pt.zz().norm().max(1.0), "{} Hz: H_xz = {}", pt.frequency_hz, pt.xz());
     }
     // With rotation it does not vanish, and at low speed it grows linearly with Omega (the
     // gyroscopic coupling).
@@ -385,7 +417,9 @@ fn frequency_response_peaks_at_the_modes_and_is_symmetric_without_rotation() {
     let (c50, c100) = (cross(50.0), cross(100.0));
     println!("|H_xz / H_zz| at 150 Hz: {c50:.3e} (50 rad/s), {c100:.3e} (100 rad/s)");
     assert!(c50 > 1e-6, "{c50}");
-    assert!((c100 / c50 - 2.0).abs() < 0.2, "ratio {}", c100 / c50);
+    // Linear up to the Omega^2 terms (centripetal pre-tension): measured ratio 2.047; bound
+    // +-0.1.
+    assert!((c100 / c50 - 2.0).abs() < 0.1, "ratio {}", c100 / c50);
 }
 
 #[test]
@@ -394,7 +428,9 @@ fn linear_and_nonlinear_states_agree_for_a_small_load() {
     // vanishes; with them the nonlinear state is pre-stressed (the paper's Fig. 7 comparison)
     // and the two differ at any load.
     let small = RingParams { F: 10.0, p: 0.0, Omega: 0.0, ..RingParams::table2() };
-    for (p, max_diff) in [(small, Some(0.01)), (RingParams::paper_load_case(), None)] {
+    // Small load: the nonlinear correction is of the order of deflection / R = 6e-5 (measured
+    // difference 4.7e-5; bound 2e-4).
+    for (p, max_diff) in [(small, Some(2e-4)), (RingParams::paper_load_case(), None)] {
         let ring = Ring::new(p, Scheme::Staggered).unwrap();
         let lin = ring.stationary(&NewtonOptions { linear: true, ..Default::default() }).unwrap();
         let nl = ring.stationary(&NewtonOptions::default()).unwrap();
@@ -402,19 +438,20 @@ fn linear_and_nonlinear_states_agree_for_a_small_load() {
         let (r0, j0) = ring.residual_and_jacobian(&vec![0.0; ring.dim()], 1.0);
         let mut res = r0.clone();
         j0.mul_add_vec(1.0, &lin.q, &mut res);
-        assert!(max_abs(res.iter().copied()) <= 1e-9 * ring.force_scale());
-        // Both carry the load exactly.
-        assert!((ring.hub_force(&lin.q)[1] - p.F).abs() <= 1e-9 * p.F);
+        // Round-off of the linear solve: measured 8.3e-14 and 5.5e-14; bound 1e-12.
+        assert!(max_abs(res.iter().copied()) <= 1e-12 * ring.force_scale());
+        // Both carry the load exactly (measured 3.3e-13 and 4.8e-14; bound 3e-12).
+        assert!((ring.hub_force(&lin.q)[1] - p.F).abs() <= 3e-12 * p.F);
         // The base deflection relative to the top node (removes the uniform inflation).
         let dn = |q: &[f64]| q[0] - q[3 * (ring.nodes() / 2)];
         let diff = (dn(&lin.q) - dn(&nl.q)).abs() / dn(&nl.q).abs();
         println!(
-            "p = {} Pa, load {} N: base deflection linear {:.4e} m, nonlinear {:.4e} m, difference {:.2}%",
+            "p = {} Pa, load {} N: base deflection linear {:.4e} m, nonlinear {:.4e} m, difference {:.3e}",
             p.p,
             p.F,
             dn(&lin.q),
             dn(&nl.q),
-            100.0 * diff
+            diff
         );
         match max_diff {
             Some(m) => assert!(diff < m, "load {}: {diff}", p.F),

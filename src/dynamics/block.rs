@@ -353,10 +353,11 @@ mod tests {
             a.mul_vec(&x, &mut b);
             let mut b2 = vec![0.0; 3 * nodes];
             blocks.mul_add_vec(1.0, &x, &mut b2);
+            // Round-off of sums in another order, |b| ~ 50: measured 7.1e-15, solves 5.6e-16.
             assert!(b.iter().zip(&b2).all(|(p, q)| (p - q).abs() < 1e-13), "block matvec = CSC matvec");
             lu.solve_in_place(&mut b);
             for (xi, bi) in x.iter().zip(&b) {
-                assert!((xi - bi).abs() < 1e-12, "N = {nodes}: {xi} vs {bi}");
+                assert!((xi - bi).abs() < 5e-15, "N = {nodes}: {xi} vs {bi}");
             }
         }
     }
@@ -381,12 +382,13 @@ mod tests {
         let (mut y1, mut y2, mut y3) = (vec![1.0; 3 * nodes], vec![1.0; 3 * nodes], vec![1.0; 3 * nodes]);
         dense.mul_add_vec(-2.0, &x, &mut y1);
         planar.mul_add_vec(-2.0, &x, &mut y2);
-        assert!(y1.iter().zip(&y2).all(|(p, q)| (p - q).abs() < 1e-12), "planar product = dense product");
+        // A few ulp of |y| ~ 50 (measured 0 and 4.4e-16).
+        assert!(y1.iter().zip(&y2).all(|(p, q)| (p - q).abs() < 5e-14), "planar product = dense product");
         let sum: Vec<f64> = x.iter().zip(&v).map(|(p, q)| p + 0.5 * q).collect();
         dense.mul_add_vec(1.5, &sum, &mut y1);
         dense.mul_add_vec_sum(1.5, &x, 0.5, &v, &mut y3);
         dense.mul_add_vec(-2.0, &x, &mut y3);
-        assert!(y1.iter().zip(&y3).all(|(p, q)| (p - q).abs() < 1e-12), "A (x + t v) without forming it");
+        assert!(y1.iter().zip(&y3).all(|(p, q)| (p - q).abs() < 5e-14), "A (x + t v) without forming it");
         // A block coupling rotation and displacement is not planar.
         a.values[layout.block(3, 4)[DOF * 2]] = 1.0;
         assert!(PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &a)).is_none());
@@ -421,7 +423,8 @@ mod tests {
         let mut lu = crate::sparse::SparseLu::new(&a).unwrap();
         lu.solve_in_place(&mut b).unwrap();
         let err = x.iter().zip(&b).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);
-        assert!(err < 1e-10, "pivoting LU error {err:e}");
+        // Measured 3.3e-16; bound 5e-15.
+        assert!(err < 5e-15, "pivoting LU error {err:e}");
     }
 
     #[test]

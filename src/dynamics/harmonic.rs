@@ -112,6 +112,7 @@ mod tests {
         let t: Vec<f64> = (0..400).map(|k| k as f64 * 1e-4).collect();
         let y: Vec<f64> = t.iter().map(|t| 3.0 * (omega * t - 0.7).cos() + 5.0).collect();
         let a = fit_harmonic(&t, &y, omega).unwrap();
-        assert!((a.norm() - 3.0).abs() < 1e-12 && (a.arg() + 0.7).abs() < 1e-12, "{a:?}");
+        // Exact fit, round-off only: measured 2.2e-15 and 1.1e-15; bounds 2e-14.
+        assert!((a.norm() - 3.0).abs() < 2e-14 && (a.arg() + 0.7).abs() < 2e-14, "{a:?}");
     }
 }

@@ -258,7 +258,8 @@ mod tests {
             let t = 2.0 * h;
             let end = s.path(t, &z(f(t)), &NONE, &NONE, h, how).at(h).base_fz;
             let want = if exact { f(t + h) } else { f(t) };
-            assert!((end - want).abs() < 1e-12, "{how:?}: {end} vs {want}");
+            // Exact up to round-off (measured 1.3e-15).
+            assert!((end - want).abs() < 1e-14, "{how:?}: {end} vs {want}");
         }
     }
 
@@ -276,7 +277,7 @@ mod tests {
             for (j, want) in ends.iter().enumerate() {
                 let t = 2.0 + j as f64;
                 let end = s.path(t, &z(1.0), &NONE, &NONE, 1.0, how).at(1.0).base_fz;
-                assert!((end - want).abs() < 1e-12, "{how:?} step {j}: {end}");
+                assert!((end - want).abs() < 1e-14, "{how:?} step {j}: {end}");
                 s.record(t, &z(1.0), &NONE);
             }
         }
@@ -313,14 +314,14 @@ mod tests {
         s.record(0.0, &z(x(0.0)), &d);
         d[1] = Some((x(2.0 * h) - x(h)) / h);
         let p = s.path(h, &z(x(h)), &d, &NONE, h, Extrapolation::Hold);
-        assert!((p.at(h).base_fz - x(2.0 * h)).abs() < 1e-12);
+        assert!((p.at(h).base_fz - x(2.0 * h)).abs() < 1e-14);
         // True derivatives: the quadratic is exact.
         let mut s = InputSamples::default();
         d[1] = Some(dx(0.0));
         s.record(0.0, &z(x(0.0)), &d);
         d[1] = Some(dx(h));
         let p = s.path(h, &z(x(h)), &d, &NONE, h, Extrapolation::Hold);
-        assert!((p.at(h).base_fz - x(2.0 * h)).abs() < 1e-12, "{}", p.at(h).base_fz - x(2.0 * h));
+        assert!((p.at(h).base_fz - x(2.0 * h)).abs() < 1e-14, "{}", p.at(h).base_fz - x(2.0 * h));
     }
 
     /// A previous interval much shorter than the step does not amplify: the line is followed
@@ -330,7 +331,7 @@ mod tests {
         let mut s = InputSamples::default();
         s.record(1.0 - 1e-12, &z(0.0), &NONE);
         let p = s.path(1.0, &z(1.0), &NONE, &NONE, 1e-3, Extrapolation::Linear);
-        assert!((p.at(1e-3).base_fz - 2.0).abs() < 1e-9);
+        assert!((p.at(1e-3).base_fz - 2.0).abs() < 1e-14);
         // A jump within a vanishing interval two samples back: the parabola is followed over
         // that interval's length only, so the offset stays within the jump (1), as after a
         // step over equal intervals (not 1 / 1e-12).
@@ -354,7 +355,8 @@ mod tests {
         s.record(short, &z(x(short)), &NONE);
         let t = 3.0 * h;
         let end = s.path(t, &z(x(t)), &NONE, &NONE, h, Extrapolation::Quadratic).at(h).base_fz;
-        assert!((end - x(t + h)).abs() < 1e-9, "{end} vs {}", x(t + h));
+        // Measured 4.4e-16 (one ulp); bound 4e-15.
+        assert!((end - x(t + h)).abs() < 4e-15, "{end} vs {}", x(t + h));
         // Recorded, it replaces the sample 1e-14 s before it.
         s.record(t, &z(x(t)), &NONE);
         assert_eq!(s.past.iter().map(|p| p.0).collect::<Vec<_>>(), vec![t, 2.0 * h, h]);

@@ -42,7 +42,9 @@ mod tests {
         let (t, d) = (0.7, 1e-6);
         let (a, b) = (e_r(t + d), e_r(t - d));
         let et = e_theta(t);
-        assert!(((a[0] - b[0]) / (2.0 * d) - et[0]).abs() < 1e-9);
-        assert!(((a[1] - b[1]) / (2.0 * d) - et[1]).abs() < 1e-9);
+        // Central difference: truncation d^2 / 6 = 2e-13, round-off about eps / d = 2e-10
+        // (measured 2.2e-11 and 1.4e-11).
+        assert!(((a[0] - b[0]) / (2.0 * d) - et[0]).abs() < 2e-10);
+        assert!(((a[1] - b[1]) / (2.0 * d) - et[1]).abs() < 2e-10);
     }
 }

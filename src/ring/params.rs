@@ -171,7 +171,7 @@ mod tests {
         assert_eq!(p.p, 2.5e5);
         assert!((p.G() - 2.6611e9 / 2.6).abs() < 1e-3);
         assert!((p.A() - 8.5e-4).abs() < 1e-18);
-        assert!((p.I() - 0.085e-6 / 12.0).abs() < 1e-20);
+        assert!((p.I() - 0.085e-6 / 12.0).abs() < 1e-23);
     }
 
     #[test]
