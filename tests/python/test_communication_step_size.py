@@ -32,6 +32,12 @@ STARTUP = 0.1  # s, for the point-by-point comparison (which compares two transi
 STEADY_FROM = 0.3  # s, for the steady-state fit (4 whole periods from 0.3 to 0.5 s)
 
 
+def interpolation_loss(h: float) -> float:
+    """Relative loss of the mean over a step of a sine of FREQUENCY interpolated linearly
+    between points h apart: (2 pi f h)^2 / 12 (1.3e-3 for h = 1e-3 s at 20 Hz)."""
+    return (2.0 * math.pi * FREQUENCY * h) ** 2 / 12.0
+
+
 def signal(t: float) -> float:
     return AMPLITUDE * math.sin(2.0 * math.pi * FREQUENCY * t)
 
@@ -61,17 +67,20 @@ def complex_gain(amplitude, phase_deg):
 def test_hub_force_independent_of_communication_step(runs):
     t_fine, y_fine = runs[FINE]
     t_coarse, y_coarse = runs[COARSE]
-    # Common communication points: every 10th fine point.
-    assert np.allclose(t_fine[::RATIO], t_coarse, rtol=0, atol=1e-12)
+    # Common communication points: every 10th fine point.  Each grid rounds t = k h twice
+    # (h, then k h): at most 0.5 ulp(h) k + 0.5 ulp(t) = 9e-17 s at 0.5 s, so the grids agree
+    # within 2e-16 s (measured 5.6e-17 s).
+    assert np.allclose(t_fine[::RATIO], t_coarse, rtol=0, atol=2e-16)
     after = t_coarse >= STARTUP
     diff = np.max(np.abs(y_fine[::RATIO][after] - y_coarse[after]))
     amplitude = np.max(np.abs(y_fine[::RATIO][after]))
     # The only difference between the runs is that the coarse run interpolates the sine
     # linearly over 1e-3 s: that lowers its mean over a step by (2 pi f h)^2 / 12 = 0.13 %
-    # of the amplitude at 20 Hz (the response is quasi-static, |H| ~ 1).  Acceptance bound 1 %
-    # of the amplitude (a one-step input delay would give ~12 %).
-    assert amplitude == pytest.approx(AMPLITUDE, rel=0.05)
-    assert diff <= 0.01 * amplitude, (
+    # of the amplitude at 20 Hz (the response is quasi-static, |H| ~ 1).  Measured 0.1297 %;
+    # bound three times the closed form, 0.39 % (a one-step input delay would give ~12 %).
+    # The quasi-static amplitude: |H(20 Hz)| = 1.0064, measured +0.60 %; bound 2 %.
+    assert amplitude == pytest.approx(AMPLITUDE, rel=0.02)
+    assert diff <= 3.0 * interpolation_loss(COARSE) * amplitude, (
         f"max |hubFz(h=1e-4) - hubFz(h=1e-3)| = {diff:.4g} N = {100 * diff / amplitude:.3f} % "
         "of the amplitude"
     )
@@ -85,9 +94,10 @@ def test_steady_state_amplitude_and_phase_match_frf_for_both_steps(runs, frf_20h
     for h, (t, y) in runs.items():
         steady = t >= STEADY_FROM - 1e-12
         amplitude, phase, residual = fit_sine(t[steady], y[steady], FREQUENCY)
-        # The fit leaves only the decayed start-up transient (~2e-3 N rms) and, for the
-        # coarse run, the piecewise-linear forcing ripple: a clean sine.
-        assert residual <= 0.005 * amplitude
+        # The fit leaves only the decayed start-up transient and, for the coarse run, the
+        # piecewise-linear forcing ripple: a clean sine.  Measured 3.9e-4 N rms = 3.9e-6 of
+        # the amplitude at either step; bound 1.5e-5.
+        assert residual <= 1.5e-5 * amplitude
         gains[h] = complex_gain(amplitude, phase)
         lines.append(
             f"h = {h:g} s: |H| = {amplitude / AMPLITUDE:.6f}, phase = {phase:.5f} deg, "
@@ -96,11 +106,13 @@ def test_steady_state_amplitude_and_phase_match_frf_for_both_steps(runs, frf_20h
         )
     print("\n".join(lines))
     # Both steady states agree with each other and with the FRF of the CLI (same physics
-    # core, same damping) within 1 %, compared as complex gains: 1 % covers amplitude and
-    # phase together (1 % ~ 0.57 deg).  Expected: ~2e-7 at h = 1e-4 s (integrator error
-    # (2 pi f dt)^2 / 12 ~ 1e-5 ... 1e-7 at 20 Hz) and ~0.13 % at h = 1e-3 s (input
-    # interpolation, see above).  A one-step input delay would be 360 f h = 7.2 deg = 12.6 %.
-    assert abs(gains[FINE] - gains[COARSE]) <= 0.01 * abs(gains[FINE]), "\n".join(lines)
+    # core, same damping), compared as complex gains (amplitude and phase together).
+    # Measured: 2.0e-7 at h = 1e-4 s (the integrator's own error at 20 Hz, far below the
+    # modes); bound 1e-6.  1.297e-3 at h = 1e-3 s (the input interpolation, see above, closed
+    # form 1.316e-3); bound three times the closed form.  A one-step input delay would be
+    # 360 f h = 7.2 deg = 12.6 %.
+    bound = {FINE: 1e-6, COARSE: 3.0 * interpolation_loss(COARSE)}
+    assert abs(gains[FINE] - gains[COARSE]) <= bound[COARSE] * abs(gains[FINE]), "\n".join(lines)
     for h in runs:
-        assert abs(gains[h] - h_frf) <= 0.01 * abs(h_frf), "\n".join(lines)
-        assert abs(gains[h]) == pytest.approx(frf_20hz["zz_abs"], rel=0.01)
+        assert abs(gains[h] - h_frf) <= bound[h] * abs(h_frf), "\n".join(lines)
+        assert abs(gains[h]) == pytest.approx(frf_20hz["zz_abs"], rel=bound[h])

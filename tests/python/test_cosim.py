@@ -134,8 +134,12 @@ def test_the_road_comes_from_one_source(runs):
     t = H * np.arange(len(z))
     v = OMEGA * 0.285
     on = t[z > 0]
-    assert on[0] == pytest.approx(1.0 / v, abs=H) and on[-1] == pytest.approx(1.2 / v, abs=H)
-    assert z.max() == pytest.approx(0.01, rel=1e-4)
+    # The first sample inside the bump is at most one step after its start, the last at most
+    # one step before its end (measured +0.012 ms and -0.005 ms).
+    assert 0.0 < on[0] - 1.0 / v <= H and -H <= on[-1] - 1.2 / v < 0.0, (on[0], on[-1])
+    # The sample nearest the crest is 0.1 mm (of road) from it: measured 2.5e-6 below the
+    # 10 mm height; bound 1e-5.
+    assert z.max() == pytest.approx(0.01, rel=1e-5)
 
 
 def test_libcosim_applies_an_override_to_the_next_step():
@@ -148,7 +152,7 @@ def test_libcosim_applies_an_override_to_the_next_step():
     doStep(t_k, h) to round-off for shift = 0 only, not for -1 or +1.  So an override set
     between steps is put on the FMU right before its next doStep(t_k, h): the input value at
     t_k under FMI timing.  Measured deviations (max over hubFz, hubZ, relative to the peak):
-    ~1e-13 for shift 0, > 0.3 for -1 and +1.
+    1.9e-12 for shift 0 (bound 1e-11), 0.60 and 0.57 for -1 and +1 (threshold 1e-2).
     """
     n = 300
     sc = BUMP.with_(duration=n * H)
@@ -162,7 +166,7 @@ def test_libcosim_applies_an_override_to_the_next_step():
         deviation[shift] = max(rc.relative_deviation(lc, fm, "hubFz", LOAD),
                                rc.relative_deviation(lc, fm, "hubZ"))
     print(f"\nlibcosim vs fmpy Jacobi (no feedthrough) with road[k + shift] before step k: {deviation}")
-    assert deviation[0] < 1e-9, deviation
+    assert deviation[0] < 1e-11, deviation
     assert deviation[-1] > 1e-2 and deviation[1] > 1e-2, deviation
 
 
@@ -174,14 +178,20 @@ def test_libcosim_applies_an_override_to_the_next_step():
 def test_the_coupled_system_stays_at_static_equilibrium_at_rest(runs, master):
     """Flat road, no input, 1 s: the tyre's stationary wheel force equals the car's (ms + mu) g
     to round-off (the staggered scheme balances exactly), so nothing moves.  Measured: exactly
-    0 for every state in all three masters (and in the monolithic reference)."""
+    0 for every state in all three masters (and in the monolithic reference).
+
+    Bounds: the forces within 1e-14 of the load (2.5e-11 N), a few times the round-off of the
+    stationary solve (1.3e-15 relative at 1500 N, test_instances.py), which another platform's
+    sin/cos of the node angles may change; such an imbalance dF would move the wheel and the
+    body by at most 2 dF / verticalStiffness = 7e-17 m and accelerate the wheel by dF / mu =
+    6e-13 m/s^2 (the body, behind the suspension, far less): bounds 1e-15 m and 1e-13 m/s^2."""
     hist = runs.master(FLAT, H, master)
-    assert hist.time[-1] == pytest.approx(1.0)
-    assert np.max(np.abs(hist.hubZ)) <= 1e-9
-    assert np.max(np.abs(hist.bodyZ)) <= 1e-9
-    assert np.max(np.abs(hist.bodyAcc)) <= 1e-9
-    assert np.max(np.abs(hist.hubFz - LOAD)) <= 1e-6
-    assert np.max(np.abs(hist.contactForce - LOAD)) <= 1e-6
+    assert hist.time[-1] == pytest.approx(1.0, abs=1e-12)  # t = k h (a missing step: 1e-4 s)
+    assert np.max(np.abs(hist.hubZ)) <= 1e-15
+    assert np.max(np.abs(hist.bodyZ)) <= 1e-15
+    assert np.max(np.abs(hist.bodyAcc)) <= 1e-13
+    assert np.max(np.abs(hist.hubFz - LOAD)) <= 1e-14 * LOAD
+    assert np.max(np.abs(hist.contactForce - LOAD)) <= 1e-14 * LOAD
 
 
 # ------------------------------------------------------------------------------------------------
@@ -190,16 +200,16 @@ def test_the_coupled_system_stays_at_static_equilibrium_at_rest(runs, master):
 
 def test_fmpy_and_libcosim_agree_on_the_bump(runs):
     """Same exchange (Jacobi, tyre.hubFz read after the step), same road samples at the same
-    steps: the two masters agree to 1e-6 of the peaks over 3 s.  Measured ~1e-10 (libcosim
-    passes the FMUs t and h computed from integer nanoseconds, so h differs from 1e-4 in the
-    last bits from step to step)."""
+    steps: the two masters agree to 1e-12 of the peaks over 3 s.  Measured 2.4e-13 (hubFz; the
+    others 0.8e-13 .. 1.0e-13): round-off, since libcosim passes the FMUs t and h computed from
+    integer nanoseconds, so h differs from 1e-4 in the last bits from step to step."""
     fm = runs.master(BUMP, H, "jacobi-nofeed")
     lc = runs.master(BUMP, H, "libcosim")
     dev = {name: rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0)
            for name in ("hubFz", "bodyAcc", "hubZ", "bodyZ", "contactForce")}
     print(f"\nlibcosim vs fmpy, max deviation / peak: {dev}")
     for name, d in dev.items():
-        assert d <= 1e-6, (name, d)
+        assert d <= 1e-12, (name, d)
 
 
 @pytest.mark.parametrize("master", MASTERS + DERIVATIVE_MASTERS)
@@ -208,16 +218,18 @@ def test_bump_agrees_with_the_monolithic_reference(runs, master):
     system at 1e-4 s communication steps, and the peaks within 0.05 %.  Measured (reference
     peaks 5780.05 N, 1.8954 m/s2; deviations of hubFz / bodyAcc): values only, Jacobi 0.043 % /
     0.020 %, Gauss-Seidel 0.046 % / 0.022 %, libcosim 0.044 % / 0.025 %; with derivatives
-    0.0083 % / 0.0045 % (Jacobi) and 0.0042 % / 0.0055 % (Gauss-Seidel); peaks within 0.011 %.
+    0.0083 % / 0.0045 % (Jacobi) and 0.0042 % / 0.0055 % (Gauss-Seidel); peaks within 0.011 %
+    (bodyAcc, Gauss-Seidel).  The bounds are 2.2x (histories) and 4.5x (peaks) the worst.
     Before the FMUs followed FMI timing (issue 12) the Jacobi error was 2.6 % of the peak over
     the history and 0.75 % on it; holding the inputs gives 2.4 % / 3.5 % (see the next test), so
     0.1 % catches a lost extrapolation, a road set one step early or late or a wrong sign."""
     hist = runs.master(BUMP_SHORT, H, master)
     mono, summary = runs.monolithic(BUMP_SHORT, H)
-    # History.summary computes the peaks as `ringtire coupled --json` does.
+    # History.summary computes the peaks as `ringtire coupled --json` does, from the same
+    # doubles (measured: equal bit for bit).
     ref = mono.summary(LOAD)
     for key in ("peak_dynamic_hub_fz_n", "peak_body_acc_m_per_s2", "min_contact_force_n"):
-        assert ref[key] == pytest.approx(summary[key], rel=1e-12), key
+        assert ref[key] == summary[key], key
     err = rc.peak_errors(hist, mono, LOAD)
     dev = {"hubFz": rc.relative_deviation(hist, mono, "hubFz", LOAD), "bodyAcc": rc.relative_deviation(hist, mono, "bodyAcc")}
     print(f"\n{master}: errors vs monolithic at h = {H}: peaks hubFz {err['hubFz']:+.4%}, bodyAcc "
@@ -234,7 +246,8 @@ def test_the_order_of_the_coupling_error(runs, master):
     extrapolation or with input derivatives (third order: both follow the inputs to O(h^3)),
     by 1/2 with held inputs (first order: the sample-and-hold delay h / 2).  Measured ratios
     (hubFz, bodyAcc): Jacobi 0.130, 0.126; Gauss-Seidel 0.130, 0.126; with derivatives 0.124,
-    0.128 and 0.125, 0.127; held (Jacobi) 0.566, 0.487.  Asserted: [0.10, 0.16] and [0.35, 0.65]."""
+    0.128 and 0.125, 0.127; held (Jacobi) 0.566, 0.487.  Asserted: 1/8 +- 0.02 (four times the
+    worst deviation, 0.005) and 1/2 +- 0.15 (2.3 times the worst, 0.066)."""
     held_inputs = master.startswith("held ")
     sc = held(BUMP_SHORT) if held_inputs else BUMP_SHORT
     name = master.removeprefix("held ")
@@ -246,7 +259,7 @@ def test_the_order_of_the_coupling_error(runs, master):
     ratios = [b / a for a, b in zip(dev[H], dev[H / 2])]
     print(f"\n{master}: deviations at h = 1e-4: {dev[H][0]:.4%}, {dev[H][1]:.4%}; at 5e-5: "
           f"{dev[H / 2][0]:.4%}, {dev[H / 2][1]:.4%}; ratios {ratios[0]:.3f}, {ratios[1]:.3f}")
-    lo, hi = (0.35, 0.65) if held_inputs else (0.10, 0.16)
+    lo, hi = (0.35, 0.65) if held_inputs else (0.105, 0.145)
     for r in ratios:
         assert lo <= r <= hi, ratios
 
@@ -262,21 +275,23 @@ def test_the_mode_estimator_recovers_the_monolithic_eigenvalues(runs):
     """Validates the estimator: the matrix-pencil fit of the *monolithic* free response
     (bodyZ over 3 s every 5 ms; hubZ over 0.4 s every 0.5 ms) reproduces the eigenvalues of
     the linearised coupled system from ``ringtire coupled --json`` (body 1.3734 Hz, zeta 0.261;
-    wheel hop 17.655 Hz, zeta 0.113).  Measured: within 1e-5 (frequency) and 3e-5 (damping
-    ratio); asserted 0.1 % and 0.5 %.  So what the next test measures is the co-simulation."""
+    wheel hop 17.655 Hz, zeta 0.113).  Measured (worst: the wheel hop): -1.0e-5 (frequency)
+    and -2.0e-5 (damping ratio); the body mode -5.7e-8 and -1.1e-7.  Asserted 4e-5 and 1e-4.
+    So what the next test measures is the co-simulation."""
     mono, summary = runs.monolithic(BUMP, H)
     for est, ref in zip(rc.body_and_wheel_hop_modes(mono, T_FREE), summary["modes"]):
-        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=1e-3), (est, ref)
-        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=5e-3), (est, ref)
+        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=4e-5), (est, ref)
+        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=1e-4), (est, ref)
 
 
 @pytest.mark.parametrize("master", MASTERS)
 def test_coupled_modes_from_the_cosimulation_match_the_eigenvalues(runs, master):
     """Body and wheel-hop modes estimated from the co-simulated free response after the bump
-    match the monolithic system's eigenvalues: frequency |lambda| / 2 pi within 1e-4, damping
-    ratio within 1e-3 (the estimator itself recovers the monolithic eigenvalues within 1e-5 and
-    3e-5, previous test).  Measured at h = 1e-4: body 1.37343 Hz, 0.2611 in every master
-    (-0.0000 %); wheel hop 17.6546 Hz vs 17.6547 Hz (-0.001 %), damping 0.1126 vs 0.1126.
+    match the monolithic system's eigenvalues: frequency |lambda| / 2 pi within 4e-5, damping
+    ratio within 1.5e-4 (the estimator itself recovers the monolithic eigenvalues within 1.0e-5
+    and 2.0e-5, previous test).  Measured at h = 1e-4: body 1.37343 Hz, 0.2611 in every master
+    (-5.7e-8, -1.1e-7); wheel hop 17.6546 Hz vs 17.6547 Hz (worst -1.1e-5, libcosim), damping
+    0.1126 vs 0.1126 (worst -3.7e-5, Jacobi).
     Before issue 12 (the FMUs saw their inputs one step late) the wheel hop came out at
     -0.02 % and its damping ratio at 0.1021 (-9.3 %) with Jacobi."""
     hist = runs.master(BUMP, H, master)
@@ -287,8 +302,8 @@ def test_coupled_modes_from_the_cosimulation_match_the_eigenvalues(runs, master)
               f" {est.frequency_hz / ref['frequency_hz'] - 1:+.4%}), damping ratio "
               f"{est.damping_ratio:.4f} (eigenvalue {ref['damping_ratio']:.4f}, "
               f"{est.damping_ratio / ref['damping_ratio'] - 1:+.2%})", end="")
-        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=1e-4), label
-        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=1e-3), label
+        assert est.frequency_hz == pytest.approx(ref["frequency_hz"], rel=4e-5), label
+        assert est.damping_ratio == pytest.approx(ref["damping_ratio"], rel=1.5e-4), label
 
 
 def test_the_wheel_hop_damping_is_that_of_the_coupled_system(runs):
@@ -313,9 +328,10 @@ def envelope(hist: rc.History, a: float, b: float) -> float:
 @pytest.mark.parametrize("master", MASTERS)
 def test_the_undamped_ring_is_stable_in_cosimulation(runs, master):
     """The paper's undamped ring (alphaM = betaK = 0) on the quarter car: the co-simulation at
-    1e-4 s decays like the monolithic system (peak dynamic hubFz 0.4-0.5 s over 0.1-0.2 s: 0.42
-    monolithic; measured 0.41 Jacobi, 0.41 Gauss-Seidel, 0.41 libcosim) and stays within 1 % of
-    its peak of it over the whole run (measured 0.43 %, 0.23 %, 0.45 %).  With held inputs
+    1e-4 s decays like the monolithic system (peak dynamic hubFz 0.4-0.5 s over 0.1-0.2 s: 0.422
+    monolithic; measured 0.408 Jacobi, 0.415 Gauss-Seidel, 0.407 libcosim, so within 0.015;
+    bound 0.05) and stays within 1 % of its peak of it over the whole run (measured 0.43 %,
+    0.23 %, 0.45 %).  With held inputs
     the Jacobi run grows instead (x2.3 over the same windows; before issue 12 the FMUs saw their
     inputs one step late and the Jacobi run stopped at 0.9 s with a node beyond R/2)."""
     undamped = BUMP_SHORT.with_(tyre={**TYRE, "alphaM": 0.0, "betaK": 0.0})
@@ -348,16 +364,16 @@ def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
     * the first lift-off starts and ends within 2 steps of the monolithic one (measured: 42.4
       vs 42.5 ms, 82.0 ms both; before issue 12 it ended 0.4 ms late);
     * the total airborne time (zero-force samples times h, as ``ringtire coupled``) is within
-      1 % of the monolithic 50.5 ms (measured 50.6 ms, one sample, in every master; +6.1 %
-      before issue 12);
+      2 samples of the monolithic 50.5 ms (measured 50.6 ms, one sample, in every master;
+      +6.1 % before issue 12);
     * the run goes on after touchdown: finite states, back in contact for the last 0.5 s,
-      contact force within 1 % of the load and the wheel centre within 0.1 mm of its
-      equilibrium at the end (1 s).
+      contact force within 0.5 % of the load and the wheel centre within 0.03 mm of its
+      equilibrium at the end (1 s; measured -0.16 % and 0.008 mm).
     """
     hist = runs.master(LIFT_OFF, H, master)
     mono, summary = runs.monolithic(LIFT_OFF, H)
     assert np.isfinite(hist.array()).all()
-    assert hist.time[-1] == pytest.approx(LIFT_OFF.duration)
+    assert hist.time[-1] == pytest.approx(LIFT_OFF.duration, abs=1e-12)
     assert np.min(hist.contactForce) == 0.0  # reached, never below
     intervals, ref_intervals = airborne_intervals(hist), airborne_intervals(mono)
     print(f"\n{master}: airborne {hist.airborne_time() * 1e3:.1f} ms in {intervals}; monolithic "
@@ -371,22 +387,23 @@ def test_the_wheel_lifts_off_a_40_mm_bump_and_lands_again(runs, master):
     (a, b), (ra, rb) = intervals[0], ref_intervals[0]
     assert abs(a - ra) <= 2 * H
     assert abs(b - rb) <= 2 * H
-    assert hist.airborne_time() == pytest.approx(summary["airborne_time_s"], rel=0.01)
+    assert hist.airborne_time() == pytest.approx(summary["airborne_time_s"], abs=2 * H)
     tail = hist.time >= LIFT_OFF.duration - 0.5
     assert np.all(hist.contactForce[tail] > 0.0)
-    assert hist.contactForce[-1] == pytest.approx(LOAD, rel=0.01)
-    assert abs(hist.hubZ[-1]) <= 1e-4
+    assert hist.contactForce[-1] == pytest.approx(LOAD, rel=5e-3)
+    assert abs(hist.hubZ[-1]) <= 3e-5
 
 
 def test_lift_off_is_the_same_in_both_masters_and_converges(runs):
     """The unilateral contact does not break the agreement of the masters with the same
-    exchange (libcosim and fmpy Jacobi without feedthrough; measured 4e-13 of the peaks), and
+    exchange (libcosim and fmpy Jacobi without feedthrough; measured 5.8e-13 of the peaks,
+    hubFz, the others 0.9e-13 .. 3.1e-13: round-off as on the bump; bound 3e-12), and
     the airborne-time error falls with the step: Jacobi +0.2 % (one sample) at 1e-4 s, 0 at
     5e-5 s (monolithic 50.5 / 50.6 ms; +6.1 % and +3.3 % before issue 12)."""
     fm = runs.master(LIFT_OFF, H, "jacobi-nofeed")
     lc = runs.master(LIFT_OFF, H, "libcosim")
     for name in ("hubFz", "contactForce", "hubZ", "bodyAcc"):
-        assert rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0) <= 1e-6
+        assert rc.relative_deviation(lc, fm, name, LOAD if name in ("hubFz", "contactForce") else 0.0) <= 3e-12
     assert np.array_equal(lc.airborne(), fm.airborne())
     err = {}
     for h in (H, H / 2):

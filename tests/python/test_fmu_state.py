@@ -144,7 +144,9 @@ def test_corrupted_serialized_state_is_rejected(mid_run, corruption, load):
     # Recovery: reset, then a normal run.
     inst.slave.reset()
     inst.initialize(DAMPING)
-    assert inst.get("hubFz") == pytest.approx(load, rel=1e-12)
+    # At rest again: the load to the round-off of the stationary solve (measured exactly the
+    # load; bound 1e-14 relative, see test_instances.py).
+    assert inst.get("hubFz") == pytest.approx(load, rel=1e-14)
     y = advance(inst, 0.0, 5)
     assert np.all(np.isfinite(y)) and np.ptp(y[:, 0]) > 1.0
 

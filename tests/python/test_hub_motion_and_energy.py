@@ -44,19 +44,20 @@ def test_slow_wheel_centre_displacement_translates_the_tyre_rigidly(translations
     # The ramp accelerates the tyre: the driven hub-force channel swings by ~53 N.
     driven = y[:, 0] - load if name == "hubZ" else y[:, 1]
     assert np.max(np.abs(driven)) > 10.0
-    # 0.45 s after the ramp the transient has decayed to ~1.5e-4 N (rate ~25 1/s) and the
-    # displacements are within 1e-7 relative of the rigid translation (measured).  Bounds:
-    # 1e-3 N for the forces (2e-5 of the transient's peak), 1e-5 relative for displacements.
-    assert hub_fz == pytest.approx(load, abs=1e-3)
-    assert hub_fx == pytest.approx(0.0, abs=1e-3)
+    # 0.45 s after the ramp the transient has decayed (rate ~25 1/s).  Measured (worst of the
+    # two directions): forces 1.5e-4 N (hubFx after hubX; 3e-6 of the transient's peak),
+    # displacement along the motion 9.8e-8 relative (hubX), across it 1.8e-8 D (hubZ).
+    # Bounds: 5e-4 N, 4e-7 relative, 1e-7 D.
+    assert hub_fz == pytest.approx(load, abs=5e-4)
+    assert hub_fx == pytest.approx(0.0, abs=5e-4)
     if name == "hubZ":
         # Up by D: the base node's radial displacement (positive outwards = down) is -D.
-        assert base_u - u0 == pytest.approx(-D, rel=1e-5)
-        assert base_w - w0 == pytest.approx(0.0, abs=1e-5 * D)
+        assert base_u - u0 == pytest.approx(-D, rel=4e-7)
+        assert base_w - w0 == pytest.approx(0.0, abs=1e-7 * D)
     else:
         # Forward by D: the tangential displacement (positive backwards) is -D.
-        assert base_w - w0 == pytest.approx(-D, rel=1e-5)
-        assert base_u - u0 == pytest.approx(0.0, abs=1e-5 * D)
+        assert base_w - w0 == pytest.approx(-D, rel=4e-7)
+        assert base_u - u0 == pytest.approx(0.0, abs=1e-7 * D)
 
 
 
@@ -67,8 +68,10 @@ def test_energy_vanishes_after_a_rigid_translation(translations, name):
     energy = y[-1, 4]
     # The tyre is at rest and unstrained (see the previous test): the vibration energy about
     # the (translated) stationary state is the decayed remainder of the ramp transient,
-    # < 1e-6 J (the ramp's peak vibration energy is ~1e-3 J).
-    assert energy < 1e-6, f"energy = {energy} J after a rigid translation by {D} m"
+    # measured 4.2e-15 J (hubX; 3.3e-15 J for hubZ); bound 2e-14 J.  A strain of the size of
+    # the translation would show at once: the sidewall springs, pi R (kR + kTheta) = 4.2e6 N/m,
+    # stretched by D hold 2 J.
+    assert energy < 2e-14, f"energy = {energy} J after a rigid translation by {D} m"
 
 
 @pytest.fixture(scope="module")
@@ -92,16 +95,20 @@ def test_undamped_newmark_keeps_the_vibration_energy(pulse_runs):
     energy = pulse_runs["newmark"]
     # The trapezoidal rule (beta = 1/4, gamma = 1/2) adds no numerical damping.  The
     # energy (v'Mv + u'Ku)/2 is not an exact invariant here (the follower pressure makes K
-    # non-symmetric); measured: it stays within 1.1e-5 of its value over 0.2 s (about 50
-    # periods of the 241 Hz mode), with no trend.  Bound 1e-4: any numerical damping of the
-    # documented generalised-alpha kind (1.4 % here, below) or an instability would fail.
+    # non-symmetric); measured: it stays within 1.2e-5 of its value over 0.2 s (about 50
+    # periods of the 241 Hz mode), with no trend (+3.5e-6 at the end).  Bound 5e-5: any
+    # numerical damping of the documented generalised-alpha kind (2.0 % here, below) or an
+    # instability would fail.
     assert energy[0] > 1e-3
     spread = (energy.max() - energy.min()) / energy[0]
-    assert spread < 1e-4, f"energy spread {spread:.3g} of its value in free vibration"
+    assert spread < 5e-5, f"energy spread {spread:.3g} of its value in free vibration"
 
 
 def test_generalised_alpha_dissipates_energy(pulse_runs):
     energy = pulse_runs["generalised-alpha"]
-    # integrator = 2 (rhoInf = 0.9) damps numerically: measured loss 1.4 % over 0.2 s.
+    # integrator = 2 (rhoInf = 0.9) damps numerically: measured loss 2.0 % over 0.2 s
+    # (required: at least 0.5 %).
     assert energy[-1] < 0.995 * energy[0]
-    assert energy.max() <= energy[0] * (1 + 1e-6)  # it never gains energy
+    # It never gets back to its initial energy: measured 7.4e-4 below it after one step and at
+    # least 1.8e-4 below it afterwards, far above round-off, so no tolerance.
+    assert energy[1:].max() < energy[0]

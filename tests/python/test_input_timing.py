@@ -101,12 +101,18 @@ def test_values_only_through_simulate_fmu(fmu_path, reference, frf, extrapolatio
                      + f"; closed form {100 * (abs(want) - 1):+.3f} %, {math.degrees(np.angle(want)):+.3f} deg"
                      + f"; vs frf {100 * (abs(got * reference[f] / frf[f]) - 1):+.3f} %, "
                      f"{math.degrees(np.angle(got * reference[f] / frf[f])):+.3f} deg")
-        # The closed form, up to what the fit of the decayed transient leaves (measured below
-        # 1e-6 and 1e-4 deg).
-        assert abs(abs(got) - abs(want)) <= 2e-5, "\n".join(lines)
-        assert abs(math.degrees(np.angle(got / want))) <= 0.002, "\n".join(lines)
+        # The closed form, to round-off: measured at most 8.8e-13 (amplitude) and 5.8e-11 deg
+        # (phase) over both extrapolations and the three frequencies, the round-off of 2e4
+        # steps of the FMU against as many of the reference.  Bounds 5e-12 and 5e-10 deg
+        # (6x, 9x: another platform's sin/cos, in the stationary solve and the input samples,
+        # changes that round-off).
+        assert abs(abs(got) - abs(want)) <= 5e-12, "\n".join(lines)
+        assert abs(math.degrees(np.angle(got / want))) <= 5e-10, "\n".join(lines)
         if extrapolation == QUADRATIC:
-            # The acceptance: the sample-and-hold allowance omega h / 2 + 0.5 deg and 0.5 %.
+            # The acceptance criterion of issue 12, not an error estimate: the sample-and-hold
+            # allowance omega h / 2 + 0.5 deg (1.4 .. 6.8 deg) and 0.5 %.  Measured phase
+            # +0.0009 .. +0.297 deg (the closed form (omega h)^3 / 2, checked tightly above),
+            # amplitude +4.9e-7 .. +1.17e-3.
             assert abs(math.degrees(np.angle(got))) <= limit, "\n".join(lines)
             assert abs(abs(got) - 1) <= 0.005, "\n".join(lines)
     print("\n".join(lines))
@@ -147,9 +153,17 @@ def test_first_derivatives(fmus, reference, kind):
         else:
             want = 1.0
         lines.append(report(f"{kind} derivatives", f, got, 0.5))
+        # The acceptance criterion (0.5 deg, 0.5 %), not an error estimate: measured at most
+        # 0.126 deg and 2.9e-4 (true derivatives at 350 Hz; secants: 6e-11 deg, 7e-13).
         assert abs(math.degrees(np.angle(got))) <= 0.5 and abs(abs(got) - 1) <= 0.005, "\n".join(lines)
-        assert abs(math.degrees(np.angle(got / want))) <= 0.002, "\n".join(lines)
-        assert abs(abs(got) - abs(want)) <= 2e-5, "\n".join(lines)
+        # The closed form: measured 8.1e-8 (amplitude) and 4.0e-5 deg (phase) for the true
+        # derivatives at 150 Hz, where in 200 of the 2e4 steps the true derivative carries the
+        # previous value onto the current one within SECANT_MATCH (1e-6, in
+        # src/dynamics/sampled.rs): the FMU takes it for a secant and follows a line (x'' = 0)
+        # over the next step.  Round-off elsewhere (at most 1.3e-12 and 6.1e-11 deg).  Bounds
+        # 3e-7 and 1.5e-4 deg.
+        assert abs(math.degrees(np.angle(got / want))) <= 1.5e-4, "\n".join(lines)
+        assert abs(abs(got) - abs(want)) <= 3e-7, "\n".join(lines)
     print("\n".join(lines))
 
 
@@ -165,12 +179,15 @@ def test_a_step_in_base_fz_from_simulate_fmu(fmu_path, load, extrapolation, over
     r = simulate_fmu(str(fmu_path), start_time=0.0, stop_time=0.02, step_size=H, output_interval=H,
                      input=table, start_values={"inputExtrapolation": extrapolation}, output=["contactForce"])
     applied = r["contactForce"] - load
-    assert np.max(applied) == pytest.approx(step * (1 + overshoot), rel=1e-12)
+    # Measured: the overshoot 1.2e-14 off (quadratic: its weights see simulate_fmu's step
+    # sizes t_{k+1} - t_k, which jitter by ~1e-14 relative), everything else exact; bounds
+    # 5e-14 of the step.
+    assert np.max(applied) == pytest.approx(step * (1 + overshoot), rel=5e-14)
     first = int(np.argmax(applied > 0.5 * step)) if overshoot == 0 else int(np.argmax(applied > step + 1e-9))
     after = applied[first:]
-    assert np.min(after[:2]) == pytest.approx(step * dip, abs=1e-9 * step)
-    assert np.all(np.abs(after[2:] - step) <= 1e-9 * step), after[:5]
-    assert np.all(np.abs(applied[:first]) <= 1e-9 * step)
+    assert np.min(after[:2]) == pytest.approx(step * dip, abs=5e-14 * step)
+    assert np.all(np.abs(after[2:] - step) <= 5e-14 * step), after[:5]
+    assert np.all(np.abs(applied[:first]) <= 5e-14 * step)
 
 
 def test_hub_force_follows_the_wheel_centre_at_once(fmus, load):
@@ -178,7 +195,11 @@ def test_hub_force_follows_the_wheel_centre_at_once(fmus, load):
     fmi2SetReal(hubZ = d) at a communication point, hubFz changes by -pi R (kR + kTheta) d (the
     linear springs' far ends moved with the ring still; betaK = 0, so that no damper impulse
     moves the ring), hubFx by the same for hubX, and the outputs declared independent of hubZ
-    do not change."""
+    do not change.
+
+    Measured: the changes match -pi R (kR + kTheta) d to 4.4e-16 relative, the others are 0 to
+    3e-18 of the load.  Bounds at round-off: 5e-13 relative for the 4.2 N changes (4 ulp of a
+    2.5 kN hubFz, 4.5e-13 N each) and 1e-15 of the load (about 5 ulp of it) for the others."""
     inst = fmus.initialized({"alphaM": 10.0, "betaK": 0.0})
     r_, k_r, k_t = (inst.get(n) for n in ("R", "kR", "kTheta"))
     stiffness = math.pi * r_ * (k_r + k_t)
@@ -189,13 +210,13 @@ def test_hub_force_follows_the_wheel_centre_at_once(fmus, load):
     d = 1e-4
     s.setReal([inst.vr["hubZ"]], [d])
     after = dict(zip(names, inst.get_reals(names)))
-    assert after["hubFz"] - before["hubFz"] == pytest.approx(-stiffness * d, rel=1e-9)
+    assert after["hubFz"] - before["hubFz"] == pytest.approx(-stiffness * d, rel=5e-13)
     assert (after["baseU"], after["baseW"]) == (before["baseU"], before["baseW"])
-    assert after["hubFx"] == pytest.approx(before["hubFx"], abs=1e-9 * load)
+    assert after["hubFx"] == pytest.approx(before["hubFx"], abs=1e-15 * load)
     s.setReal([inst.vr["hubZ"], inst.vr["hubX"]], [0.0, d])
     again = dict(zip(names, inst.get_reals(names)))
-    assert again["hubFz"] == pytest.approx(before["hubFz"], abs=1e-9 * load)
-    assert again["hubFx"] - before["hubFx"] == pytest.approx(-stiffness * d, rel=1e-9)
+    assert again["hubFz"] == pytest.approx(before["hubFz"], abs=1e-15 * load)
+    assert again["hubFx"] - before["hubFx"] == pytest.approx(-stiffness * d, rel=5e-13)
 
 
 def test_output_derivatives_are_the_trapezoidal_rates(fmus):
@@ -219,4 +240,6 @@ def test_output_derivatives_are_the_trapezoidal_rates(fmus):
     secant = np.diff(y, axis=0) / H
     mean = 0.5 * (dy[1:] + dy[:-1])
     scale = np.max(np.abs(dy), axis=0)
-    assert np.all(np.abs(secant - mean) <= 1e-6 * scale), np.max(np.abs(secant - mean) / scale, axis=0)
+    # Measured 3.0e-14 (baseU) and 4.0e-14 (hubFz) of the largest rate: the round-off of the
+    # secant (one ulp of hubFz over h is 4.5e-9 N/s); bound 2e-13.
+    assert np.all(np.abs(secant - mean) <= 2e-13 * scale), np.max(np.abs(secant - mean) / scale, axis=0)

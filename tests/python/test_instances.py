@@ -47,10 +47,11 @@ def test_resting_instance_stays_exactly_at_rest_while_another_is_driven(fmus, lo
     assert np.max(y_driven[:, 4]) > 0.0
     # The resting one stays in its stationary state: with zero input, the zero vibration
     # state is reproduced exactly by the integrator, so its outputs stay bit-identical to
-    # their initial values; hubFz equals the load to round-off (staggered scheme; 1e-12
-    # relative = 2.5 nN) and the vibration energy is exactly 0.
+    # their initial values; hubFz equals the load to round-off (staggered scheme; measured
+    # exactly the load; bound 1e-14 relative = 25 pN, as for staticHubFz below) and the
+    # vibration energy is exactly 0.
     assert np.all(y_rest == np.array(rest0)), "the resting instance moved"
-    assert np.all(np.abs(y_rest[:, 0] - load) <= 1e-12 * load)
+    assert np.all(np.abs(y_rest[:, 0] - load) <= 1e-14 * load)
     assert np.all(y_rest[:, 4] == 0.0)
 
     # And the driven instance is unaffected by its neighbour: a third instance driven alone,
@@ -81,9 +82,11 @@ def test_instances_with_different_loads_keep_their_own_stationary_state(fmus):
         for inst in insts
     ]
     for f, r in zip(loads, results):
-        # staticHubFz equals the instance's own load to round-off (1e-9 relative).
-        assert r["staticHubFz"] == pytest.approx(f, rel=1e-9)
-        assert r["hubFz"] == pytest.approx(f, rel=1e-9)
+        # staticHubFz equals the instance's own load to round-off: measured 1.3e-15 relative
+        # at 1500 N, exactly at 2452.5 N and 4000 N.  Bound 1e-14 (7.5x: another platform's
+        # sin/cos of the node angles changes the round-off of the stationary solve).
+        assert r["staticHubFz"] == pytest.approx(f, rel=1e-14)
+        assert r["hubFz"] == pytest.approx(f, rel=1e-14)
     # Heavier load -> larger upward deflection of the base (baseU more negative); the
     # stationary states really differ (not one state shared by all).
     base_u = [r["staticBaseU"] for r in results]

@@ -82,13 +82,14 @@ def test_step_response_settles_at_the_static_solution(step_run, load):
     # positive outwards = down) by F / verticalStiffness; the stored energy is F^2 / (2 k).
     # After 1 s every mode has decayed by at least exp(-5) ~ 0.7 % of its (small) initial
     # amplitude and the slow ones are not excited in these outputs: measured deviations are
-    # ~1e-11 (hubFz) and ~4e-9 (baseU) relative, so 1e-6 relative is a safe bound that still
-    # checks verticalStiffness to six digits.
-    assert hub_fz - load == pytest.approx(STEP_FORCE, rel=1e-6)
+    # 1.4e-11 (hubFz), 3.6e-9 (baseU) and 7.2e-9 (energy, twice baseU's) relative; bounds
+    # 5e-11, 1.5e-8 and 3e-8, which check verticalStiffness to 1.5e-8.
+    assert hub_fz - load == pytest.approx(STEP_FORCE, rel=5e-11)
     k_z = static["verticalStiffness"]
-    assert base_u - static["staticBaseU"] == pytest.approx(-STEP_FORCE / k_z, rel=1e-6)
-    assert energy == pytest.approx(STEP_FORCE**2 / (2 * k_z), rel=1e-6)
-    # The transient overshoots (an underdamped response): peak > 1.5 F above the load.
+    assert base_u - static["staticBaseU"] == pytest.approx(-STEP_FORCE / k_z, rel=1.5e-8)
+    assert energy == pytest.approx(STEP_FORCE**2 / (2 * k_z), rel=3e-8)
+    # The transient overshoots (an underdamped response): peak > 1.5 F above the load
+    # (measured 1.85 F).
     assert np.max(y[:, 0]) - load > 1.5 * STEP_FORCE
 
 
@@ -101,17 +102,18 @@ def test_longitudinal_step_settles_at_longitudinal_stiffness(module_fmus, load):
     hub_fx, base_w, hub_fz = y[-1]
     # baseW is positive backwards: a forward force moves the base by -F / k_x.  The
     # longitudinal response still rings at ~2.5e-7 m peak-to-peak (1e-3 of the static value)
-    # after 1 s; measured deviation 8e-5 relative, bound 1e-3.  hubFx carries the force
-    # (measured 4e-9 relative; bound 1e-6); the vertical hub force is decoupled statically.
-    assert base_w - w0 == pytest.approx(-STEP_FORCE / k_x, rel=1e-3)
-    assert hub_fx == pytest.approx(STEP_FORCE, rel=1e-6)
-    assert abs(hub_fz - load) < 1e-6 * STEP_FORCE * 10
+    # after 1 s; measured deviation 7.1e-5 relative, bound 3e-4.  hubFx carries the force
+    # (measured 4.0e-9 relative; bound 2e-8); the vertical hub force is decoupled statically
+    # (measured 7.9e-7 N off the load; bound 4e-6 N).
+    assert base_w - w0 == pytest.approx(-STEP_FORCE / k_x, rel=3e-4)
+    assert hub_fx == pytest.approx(STEP_FORCE, rel=2e-8)
+    assert abs(hub_fz - load) < 4e-6
 
 
 def test_hub_force_spectrum_peaks_at_ring_modes(spectrum, modes):
     freqs, magnitude, _ = spectrum
     df = freqs[1] - freqs[0]
-    assert df == pytest.approx(1.0 / DURATION)
+    assert df == pytest.approx(1.0 / DURATION, rel=1e-12)  # measured exactly 1 Hz
     mode_f = np.array([m["frequency_hz"] for m in modes])
     assert mode_f.max() > F_MAX, "ringtire modes --count 20 must cover the search band"
     discrete_f = np.array([newmark_frequency(f, H) for f in mode_f])
@@ -131,6 +133,8 @@ def test_hub_force_spectrum_peaks_at_ring_modes(spectrum, modes):
         # step spectrum and for neighbouring modes (zeta*f ~ 4.5 Hz half-width at 241 Hz;
         # the shift of |H| maxima by damping is f zeta^2 < 0.2 Hz).  The comparison is with the
         # mode frequency as integrated by the trapezoidal rule (see newmark_frequency).
+        # Measured 0.41, 0.64 and 0.31 Hz off (240, 327 and 360 Hz) against the 2 Hz bound,
+        # which comes from the spectrum's resolution (above), not from an error estimate.
         assert abs(f_peak - discrete_f[j]) <= df + 1.0, "\n".join(report)
     print("\n".join(report))
 
@@ -148,7 +152,7 @@ def test_dominant_spectral_peak_is_the_frf_resonance(spectrum, cli_path):
     f_dom = freqs[dominant]
     # The dominant FFT peak is the largest resonance of `ringtire frf` (same damping): within
     # a bin plus 1 Hz (see above) of the FRF's maximum, once the FRF frequency is mapped to
-    # the trapezoidal rule's frequency.
+    # the trapezoidal rule's frequency.  Measured 0.34 Hz (240 Hz against 240.34 Hz).
     assert abs(f_dom - newmark_frequency(f_res, H)) <= df + 1.0, (
         f"dominant spectral peak {f_dom} Hz, FRF maximum {f_res} Hz"
     )
@@ -157,7 +161,7 @@ def test_dominant_spectral_peak_is_the_frf_resonance(spectrum, cli_path):
     # F is F * h_step(t); its transient about the final value F has the Fourier transform
     # F (H(f) - 1) / (i 2 pi f).  Below 150 Hz the trapezoidal rule's frequency warping is
     # < 0.2 % and leakage of the fully decayed record is negligible (the untapered FFT is the
-    # exact transform of the record): measured agreement 1e-5 .. 3e-3; bound 1 %.
+    # exact transform of the record): measured agreement 1e-5 .. 2.8e-3; bound 1 %.
     band = (freqs >= 5.0) & (freqs <= 150.0)
     predicted = STEP_FORCE * np.abs(np.interp(freqs[band], f_frf, h_frf.real)
                                     + 1j * np.interp(freqs[band], f_frf, h_frf.imag) - 1.0)

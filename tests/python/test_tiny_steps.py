@@ -30,6 +30,17 @@ import ringtire_cosim as rc  # noqa: E402
 H = 1e-4  # s: the default maxStep, one internal step per regular communication step
 TINY = [1e-12, 5.7e-15, 1e-16, 5e-324]
 LOAD = 2452.5  # N: RingTire's default load = (ms + mu) g of the default quarter car
+# Round-off floors of the comparisons below, relative to LOAD (RingTire's hubFz) and to the
+# peaks of the quarter car's outputs: measured at most 1.0e-14 and 2e-15 where the time shift
+# vanishes (5e-324 s) or is itself at round-off level (1e-16 s).
+FLOOR_TYRE = 3e-14
+FLOOR_CAR = 1e-14
+
+
+def time_shift(y: np.ndarray, dt: float, scale) -> np.ndarray:
+    """The change of the outputs y (rows every H) when shifted in time by dt, relative to
+    ``scale``: the largest rate of change times dt (per column for a 2-d y)."""
+    return np.max(np.abs(np.diff(y, axis=0)), axis=0) / H * dt / scale
 
 
 def _slave(path: Path, name: str, params: Optional[Dict[str, float]] = None) -> "rc._Slave":
@@ -80,10 +91,11 @@ def test_a_tiny_step_changes_nothing_in_ringtire(tiny):
     plain = _scenario(rc.RINGTIRE_FMU, base, {}, None, ["hubFz"])
     run = _scenario(rc.RINGTIRE_FMU, base, {}, tiny, ["hubFz"])
     change = np.max(np.abs(run - plain)) / LOAD
-    print(f"tiny step {tiny:g} s: hubFz changed by {change:.2e} of the load")
-    # A time shift by `tiny` of a response below 400 Hz and a few hundred N: < 1e-10 of the
-    # load; round-off adds ~1e-14.
-    assert change < 1e-9
+    shift = float(time_shift(plain, tiny, LOAD)[0])
+    print(f"tiny step {tiny:g} s: hubFz changed by {change:.2e} of the load (time shift {shift:.2e})")
+    # What remains is the time shift by `tiny` of the response (2.4e-11 of the load for 1e-12 s;
+    # measured 1.008 times it) and round-off (measured 6e-15 .. 7e-15 for 1e-16 s and 5e-324 s).
+    assert change <= 2 * shift + FLOOR_TYRE
 
 
 @pytest.mark.parametrize("tiny", TINY)
@@ -93,13 +105,14 @@ def test_a_hub_jump_before_a_tiny_step_acts_as_before_a_regular_step(tiny):
     regular = _scenario(rc.RINGTIRE_FMU, base, jump, None, ["hubFz"])
     run = _scenario(rc.RINGTIRE_FMU, base, jump, tiny, ["hubFz"])
     change = np.max(np.abs(run - regular)) / LOAD
+    shift = float(time_shift(regular, tiny, LOAD)[0])
     print(f"1 um hubZ jump, then a {tiny:g} s step: hubFz differs by {change:.2e} of the load from the jump "
-          "followed by a regular step")
+          f"followed by a regular step (time shift {shift:.2e})")
     # The jump acts where it is set (the sidewall springs' force pi R (kR + ktheta) * 1 um =
     # 4.2 N = 1.7e-3 of the load, and the dampers' impulse) in both runs, and the extrapolation
-    # of the next steps is the same: what remains is the time shift by `tiny` (< 1e-10 of the
-    # load) and round-off.
-    assert change < 1e-9
+    # of the next steps is the same: what remains is the time shift by `tiny` (9e-11 of the load
+    # for 1e-12 s; measured 0.75 times it) and round-off (measured 1.0e-14 for 5e-324 s).
+    assert change <= 2 * shift + FLOOR_TYRE
 
 
 @pytest.mark.parametrize("tiny", TINY)
@@ -112,14 +125,15 @@ def test_a_tiny_step_leaves_the_quarter_car_as_it_was(tiny, force_change):
     run = _scenario(rc.QUARTERCAR_FMU, base, change, tiny, outputs)
     peak = np.max(np.abs(plain), axis=0)
     rel = np.max(np.abs(run - plain), axis=0) / peak
+    shift = time_shift(plain, tiny, peak)
     print(f"quarter car, tiny step {tiny:g} s, input change {force_change} N: "
-          + ", ".join(f"{n} {r:.1e}" for n, r in zip(outputs, rel)) + " of their peaks")
-    if force_change == 0.0:
-        assert np.all(rel < 1e-9)
-    else:
-        # A force has no impulse: the change lands half a step earlier, nothing more (measured
-        # in tests/dynamics.rs: exactly the half-step estimate, 1e-5..5e-5 of the peaks).
-        assert np.all(rel < 1e-3)
+          + ", ".join(f"{n} {r:.1e}" for n, r in zip(outputs, rel)) + " of their peaks; time shift "
+          + ", ".join(f"{r:.1e}" for r in shift))
+    # With or without the force change (FMI timing: the new value acts from the communication
+    # point in both runs, and the extrapolation does not count the tiny step): the time shift
+    # by `tiny` (up to 5.6e-11 of the peak for 1e-12 s; measured 0.96 .. 1.00 times it) and
+    # round-off (measured 0 for 5e-324 s, 2e-15 beyond the shift for 1e-16 s).
+    assert np.all(rel <= 2 * shift + FLOOR_CAR), (rel, shift)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -166,12 +180,15 @@ def test_the_omsimulator_clock_on_ringtire(stop):
     exact = run([H] * (n + 200))  # t_k = k h, no tiny step
     last = abs(accumulated[n, 0] - accumulated[n - 1, 0]) / LOAD
     drift = np.max(np.abs(np.delete(accumulated[:, 0], n) - exact[:, 0])) / LOAD
+    shift = float(time_shift(exact[:, :1], steps[-1], LOAD)[0])
     print(f"stop {stop} s: final step {steps[-1]:.3e} s changes hubFz by {last:.1e} of the load; "
-          f"accumulated vs exact clock, before and 200 steps after it: {drift:.1e}")
-    # The final step: the input changes by 100 N * 2 pi f * (final step) < 1e-8 N.
-    assert last < 1e-9
-    # Before it the clocks differ by round-off; after it by a time shift of the final step.
-    assert drift < 1e-9
+          f"accumulated vs exact clock, before and 200 steps after it: {drift:.1e} (time shift {shift:.1e})")
+    # The final step moves hubFz by its rate times the step, at most `shift` (measured 0.58 of
+    # it for either stop: 3.5e-13 and 5.7e-12 of the load).
+    assert last <= 2 * shift + FLOOR_TYRE
+    # Before it the clocks differ by round-off; after it by a time shift of the final step
+    # (measured as `last`).
+    assert drift <= 2 * shift + FLOOR_TYRE
     assert np.all(np.isfinite(accumulated))
 
 
@@ -215,10 +232,17 @@ def test_the_omsimulator_clock_on_ringtire_coupled_to_quartercar():
     ref = np.column_stack([reference.hubFz, reference.hubZ, reference.bodyZ, reference.bodyAcc])
     peaks = np.max(np.abs(ref - [LOAD, 0.0, 0.0, 0.0]), axis=0)
     drift = np.max(np.abs(rows[: n + 1, :4] - ref) / peaks)
-    print(f"coupled, accumulated vs exact clock over {n} steps: {drift:.1e} of the peaks")
-    # The clocks differ by round-off (the accumulated one lags k h by up to 1e-14 s).
-    assert drift < 1e-9
-    # The final 5.7e-15 s step: no output of either FMU moves by more than the time shift.
+    lag = float(np.max(np.abs(np.cumsum(steps[:-1]) - H * np.arange(1, n + 1))))
+    lag_shift = float(np.max(time_shift(ref, lag, peaks)))
+    print(f"coupled, accumulated vs exact clock over {n} steps: {drift:.1e} of the peaks (the clock lags "
+          f"by up to {lag:.1e} s: time shift {lag_shift:.1e})")
+    # The clocks differ by round-off: the accumulated one lags k h by up to 5.7e-15 s, which
+    # shifts the fastest output (hubFz) by 3.5e-12 of its peak; measured 7.6e-13.
+    assert drift <= lag_shift + FLOOR_CAR
+    # The final 5.7e-15 s step: no output of either FMU moves by more than its time shift
+    # (measured 0.74 .. 1.0 times the shift at the largest rate of the last 20 steps).
     change = np.abs(rows[n + 1, :4] - rows[n, :4]) / peaks
-    print(f"final step {steps[-1]:.2e} s: outputs change by {np.max(change):.1e} of their peaks")
-    assert np.all(change < 1e-9)
+    shift = time_shift(ref[-20:], steps[-1], peaks)
+    print(f"final step {steps[-1]:.2e} s: outputs change by {np.max(change):.1e} of their peaks "
+          f"(time shift {np.max(shift):.1e})")
+    assert np.all(change <= 2 * shift + FLOOR_CAR), (change, shift)

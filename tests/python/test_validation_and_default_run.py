@@ -64,31 +64,36 @@ def test_default_experiment_stays_at_rest_with_sane_calculated_parameters(fmu_pa
     errors = [m for m in messages if m[0] >= 3]
     assert errors == [], f"FMU logged errors: {errors}"
     t = result["time"]
-    # Default experiment: 0 .. 0.1 s, output every stepSize = 1e-4 s -> 1001 samples.
+    # Default experiment: 0 .. 0.1 s, output every stepSize = 1e-4 s -> 1001 samples.  fmpy's
+    # clock ends at exactly 0.1 (measured); 1e-14 s would cover 1000 additions of 1e-4 s
+    # (a missing step is 1e-4 s).
     assert t[0] == 0.0
-    assert np.isclose(t[-1], 0.1, rtol=0, atol=1e-12), f"run ended at t = {t[-1]}"
+    assert np.isclose(t[-1], 0.1, rtol=0, atol=1e-14), f"run ended at t = {t[-1]}"
     assert len(t) == 1001
 
     # With no input the tyre stays in its stationary state.  The staggered scheme balances
-    # hub and load forces to round-off (~1e-13 relative); 1e-6 relative is the acceptance
-    # bound of the brief and leaves ample room while still catching any drift or noise
-    # (a drift of even 2.5 mN over 1000 steps would fail).
+    # hub and load forces to round-off: measured exactly the load at every sample; bound
+    # 1e-14 relative (25 pN), the round-off of the stationary solve as in test_instances.py
+    # (the brief's acceptance bound, 1e-6 relative, is met by far).
     hub_fz = result["hubFz"]
-    assert np.all(np.abs(hub_fz - load) <= 1e-6 * load), (
+    assert np.all(np.abs(hub_fz - load) <= 1e-14 * load), (
         f"hubFz deviates from load by up to {np.max(np.abs(hub_fz - load))} N"
     )
-    # At rest the vibration energy about the stationary state is zero and hubFx vanishes.
+    # At rest the vibration energy about the stationary state is zero and hubFx vanishes
+    # (measured 1.9e-16 of the load, 0.5 pN: round-off of the sum of the sidewall forces;
+    # bound 1e-15).
     assert np.all(result["energy"] == 0.0)
-    assert np.all(np.abs(result["hubFx"]) <= 1e-9 * load)
+    assert np.all(np.abs(result["hubFx"]) <= 1e-15 * load)
 
     # Calculated parameters: the stationary wheel-centre force equals the load to round-off
-    # for the staggered scheme (1e-9 relative = 2.5 uN); Newton needed at least one
-    # iteration (the ring is loaded, so the undeformed state is not a solution) and reached
-    # a tiny relative residual; the loaded rotating tyre is stiff in both directions.
+    # for the staggered scheme (measured exactly; bound 1e-14 relative = 25 pN, as above);
+    # Newton needed at least one iteration (the ring is loaded, so the undeformed state is not
+    # a solution) and reached a tiny relative residual (measured 4.2e-13, below Newton's own
+    # tolerance 1e-12; bound 2e-12); the loaded rotating tyre is stiff in both directions.
     static_hub_fz = result["staticHubFz"][-1]
-    assert abs(static_hub_fz - load) <= 1e-9 * load, f"staticHubFz = {static_hub_fz!r}"
+    assert abs(static_hub_fz - load) <= 1e-14 * load, f"staticHubFz = {static_hub_fz!r}"
     assert result["newtonIterations"][-1] > 0
-    assert 0.0 <= result["newtonResidual"][-1] < 1e-8
+    assert 0.0 <= result["newtonResidual"][-1] < 2e-12
     k_z = result["verticalStiffness"][-1]
     k_x = result["longitudinalStiffness"][-1]
     assert np.isfinite(k_z) and k_z > 0
