@@ -681,6 +681,17 @@ fn advancing_along_a_line_is_advancing_to_its_end() {
         // Round-off over 200 steps: measured 8.4e-14 and 3.6e-13; bound 2e-12.
         assert!(max_difference(&sa.u, &sb.u) <= 2e-12 * scale, "h = {h:e}: {:e}", max_difference(&sa.u, &sb.u));
         assert_eq!(sa.time, sb.time);
+        // The reported rates (the line's slope) and with them the outputs, which include the
+        // sidewall dampers driven by the wheel centre's rate: equal to round-off (measured 0 and
+        // 3.8e-16, 6.9e-15 of their sizes; bounds 1e-14 and 5e-14).
+        let (ra, rb) = (sa.rates.to_array(), sb.rates.to_array());
+        let rate_scale = ra.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        assert!(rate_scale > 0.0 && max_difference(&ra, &rb) <= 1e-14 * rate_scale, "rates {ra:?} vs {rb:?}");
+        let (oa, ob) = (a.outputs(), b.outputs());
+        let damper = LIGHT.beta_k * sys.s_hub_zz() * ra[3].abs().max(ra[2].abs());
+        // The dampers' share of hubFz (0.44 and 1.3 N here) is 1e9 times the bound below.
+        assert!(damper > 1e-4 * oa.hub_fz.abs(), "the rate must matter: {damper} N");
+        assert!((oa.hub_fz - ob.hub_fz).abs() <= 5e-14 * oa.hub_fz.abs(), "{} vs {}", oa.hub_fz, ob.hub_fz);
     }
 }
 

@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 
 use faer::prelude::Solve;
 use faer::{Mat, Side};
+use ringtire::ring::frame;
 use ringtire::{Base, Damping, Matrices, Mode, NewtonOptions, Ring, RingParams, Scheme};
 
 fn solve(params: RingParams, scheme: Scheme) -> (Ring, Matrices) {
@@ -207,6 +208,26 @@ fn matrix_structure() {
     assert!(c_scale > 0.0);
     let skew = max_abs((0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| C[(i, j)] + C[(j, i)]));
     assert!(skew <= 1e-15 * c_scale, "C + C^T = {skew}");
+    // The gyroscopic term 2 rho A Omega dx/dtheta vanishes for a rigid translation of the ring
+    // (x' = 0), on any mesh: here also on one whose node count is not a power of two (the
+    // neighbour indices wrap differently). Exact to round-off (measured 5.8e-16 and 1.0e-15 of
+    // |C|); bound 1e-14.
+    for nodes in [128, 100] {
+        let (ring, m) = solve(RingParams::paper_load_case().with_nodes(nodes), Scheme::Staggered);
+        let (C, dim) = (m.C.to_dense(), ring.dim());
+        let scale = max_abs((0..dim).flat_map(|i| (0..dim).map(move |j| (i, j))).map(|(i, j)| C[(i, j)]));
+        for dir in [[1.0, 0.0], [0.0, 1.0]] {
+            // Node i's velocity components of the translation: (e_r . d, e_theta . d).
+            let v: Vec<f64> = (0..nodes)
+                .flat_map(|i| {
+                    let (er, et) = (frame::e_r(ring.theta(i)), frame::e_theta(ring.theta(i)));
+                    [er[0] * dir[0] + er[1] * dir[1], et[0] * dir[0] + et[1] * dir[1], 0.0]
+                })
+                .collect();
+            let cv = max_abs((0..dim).map(|i| (0..dim).map(|j| C[(i, j)] * v[j]).sum::<f64>()));
+            assert!(cv <= 1e-14 * scale, "N = {nodes}: C v = {cv:e} for a translation");
+        }
+    }
     // K symmetric for the unloaded staggered ring, with and without pressure and rotation.
     for p in [RingParams::table2(), RingParams { F: 0.0, ..RingParams::paper_load_case() }] {
         let (_, m) = solve(p, Scheme::Staggered);
@@ -438,8 +459,12 @@ fn linear_and_nonlinear_states_agree_for_a_small_load() {
         let (r0, j0) = ring.residual_and_jacobian(&vec![0.0; ring.dim()], 1.0);
         let mut res = r0.clone();
         j0.mul_add_vec(1.0, &lin.q, &mut res);
-        // Round-off of the linear solve: measured 8.3e-14 and 5.5e-14; bound 1e-12.
+        // Round-off of the linear solve: measured 8.3e-14 and 5.5e-14; bound 1e-12. The state
+        // reports the same, relative to its force scale.
         assert!(max_abs(res.iter().copied()) <= 1e-12 * ring.force_scale());
+        assert_eq!(lin.force_scale, ring.force_scale());
+        assert!((lin.residual_relative - lin.residual / lin.force_scale).abs() <= 1e-15 * lin.residual_relative);
+        assert!(lin.residual_relative <= 1e-12, "{}", lin.residual_relative);
         // Both carry the load exactly (measured 3.3e-13 and 4.8e-14; bound 3e-12).
         assert!((ring.hub_force(&lin.q)[1] - p.F).abs() <= 3e-12 * p.F);
         // The base deflection relative to the top node (removes the uniform inflation).
@@ -459,4 +484,100 @@ fn linear_and_nonlinear_states_agree_for_a_small_load() {
             None => assert!(diff > 0.05, "paper case: linear and nonlinear differ by only {diff}"),
         }
     }
+}
+
+/// The paper's collocated scheme locks but is consistent: under the paper's load its stationary
+/// state converges at second order to the staggered one. e(N) is the relative difference of the
+/// base deflection (relative to the top node) between the schemes at N nodes, where the
+/// staggered error is far smaller (7.6e-5 at N = 1024): measured e = -9.2e-2, -2.8e-2, -7.3e-3
+/// at N = 256, 512, 1024, ratios 3.33 and 3.79; asserted: the last ratio within [3.5, 4.3] and
+/// the Richardson extrapolations of both schemes (512, 1024) within 1.5e-3 (measured 5.1e-4).
+/// (Flipping the sign of N' sin(alpha) in the collocated radial row, which the unloaded ring
+/// cannot see, gives the ratio 2.8 and 4.2e-3.)
+#[test]
+fn collocated_loaded_state_converges_to_the_staggered_one() {
+    let deflection = |nodes: usize, scheme: Scheme| {
+        let ring = Ring::new(RingParams::paper_load_case().with_nodes(nodes), scheme).unwrap();
+        let q = ring.stationary(&NewtonOptions::default()).unwrap().q;
+        q[0] - q[3 * (nodes / 2)]
+    };
+    let (mut e, mut stag, mut coll) = (Vec::new(), Vec::new(), Vec::new());
+    for nodes in [256, 512, 1024] {
+        let (s, c) = (deflection(nodes, Scheme::Staggered), deflection(nodes, Scheme::Collocated));
+        e.push((c - s) / s);
+        stag.push(s);
+        coll.push(c);
+    }
+    let richardson = |x: &[f64]| (4.0 * x[2] - x[1]) / 3.0;
+    let gap = (richardson(&coll) - richardson(&stag)) / richardson(&stag);
+    println!(
+        "collocated - staggered: {:.3e} {:.3e} {:.3e}, ratios {:.2} {:.2}; Richardson gap {gap:.2e}",
+        e[0],
+        e[1],
+        e[2],
+        e[0] / e[1],
+        e[1] / e[2]
+    );
+    assert!((3.5..=4.3).contains(&(e[1] / e[2])), "ratio {}", e[1] / e[2]);
+    assert!(gap.abs() < 1.5e-3, "Richardson gap {gap:e}");
+}
+
+/// Load continuation: from a first step of 1/10 of the load the secant predictor carries
+/// Newton through four continuation steps (0.1, 0.3, 0.7, 1: the step doubles after each easy
+/// one) to the state of a single step, to round-off (measured 2.0e-15 of max |q|; bound
+/// 1e-12, Newton's tolerance); the steps are counted; and a state that leaves the allowed range
+/// (|u| > max_displacement_ratio R) is refused with the reason.
+#[test]
+fn load_continuation_reaches_the_single_step_state() {
+    let ring = Ring::new(RingParams::paper_load_case(), Scheme::Staggered).unwrap();
+    let one = ring.stationary(&NewtonOptions::default()).unwrap();
+    let cont = ring.stationary(&NewtonOptions { initial_step: 0.1, ..Default::default() }).unwrap();
+    let mut lambdas: Vec<f64> = cont.log.iter().map(|r| r.lambda).collect();
+    lambdas.dedup();
+    let per_step: Vec<usize> =
+        lambdas.iter().map(|&l| cont.log.iter().filter(|r| r.lambda == l && r.iteration > 0).count()).collect();
+    println!(
+        "single step: {} iterations; continuation: lambdas {lambdas:?}, iterations {per_step:?} ({} in all)",
+        one.iterations, cont.iterations
+    );
+    assert_eq!(cont.continuation_steps, lambdas.len());
+    assert_eq!(one.continuation_steps, 1);
+    let scale = max_abs(one.q.iter().copied());
+    let diff = max_abs(one.q.iter().zip(&cont.q).map(|(a, b)| a - b));
+    println!("single step vs continuation: {:.1e} of max |q|", diff / scale);
+    assert!(diff <= 1e-12 * scale, "{diff:e}");
+    // The secant predictor: each step after the first starts nearer its solution than the last
+    // accepted state would (the state at lambda solves the ring with p, F and Omega scaled by
+    // lambda).
+    let p = *ring.params();
+    let at = |l: f64| {
+        let r = ring.with_params(RingParams { p: l * p.p, F: l * p.F, Omega: l * p.Omega, ..p }).unwrap();
+        r.stationary(&NewtonOptions::default()).unwrap().q
+    };
+    for k in 1..lambdas.len() {
+        let predicted = cont.log.iter().find(|r| r.lambda == lambdas[k] && r.iteration == 0).unwrap().residual;
+        let plain = max_abs(ring.residual(&at(lambdas[k - 1]), lambdas[k]));
+        println!("lambda {:.1}: start residual {predicted:.3e} (predictor) vs {plain:.3e} (last state)", lambdas[k]);
+        // Measured ratios 0.11, 0.21, 0.20.
+        assert!(predicted < 0.4 * plain, "lambda {}: {predicted:e} vs {plain:e}", lambdas[k]);
+    }
+    assert_eq!(one.node(5), [one.q[15], one.q[16], one.q[17]]);
+    // A heavy load (6e4 N, the base 8.8 cm in): the full step fails, a quarter step and two
+    // more succeed, to the state a gentle start reaches.
+    let heavy = Ring::new(RingParams { F: 6e4, ..RingParams::paper_load_case() }, Scheme::Staggered).unwrap();
+    let hard = heavy.stationary(&NewtonOptions::default()).unwrap();
+    let gentle = heavy.stationary(&NewtonOptions { initial_step: 0.05, ..Default::default() }).unwrap();
+    let mut attempts: Vec<f64> = hard.log.iter().map(|r| r.lambda).collect();
+    attempts.dedup();
+    println!("F = 6e4 N: attempts {attempts:?}, {} steps", hard.continuation_steps);
+    assert_eq!(attempts[..2], [1.0, 0.25], "{attempts:?}");
+    assert_eq!(hard.continuation_steps, attempts.len() - 1);
+    let scale = max_abs(hard.q.iter().copied());
+    assert!(max_abs(hard.q.iter().zip(&gentle.q).map(|(a, b)| a - b)) <= 1e-12 * scale);
+    // The base deflects by 4e-3 m: a range of 1e-3 R = 2.9e-4 m refuses it, 0.02 R accepts it.
+    let Err(e) = ring.stationary(&NewtonOptions { max_displacement_ratio: 1e-3, ..Default::default() }) else {
+        panic!("a state beyond 1e-3 R was accepted");
+    };
+    assert!(e.to_string().contains("leaves the model's range"), "{e}");
+    assert!(ring.stationary(&NewtonOptions { max_displacement_ratio: 0.02, ..Default::default() }).is_ok());
 }

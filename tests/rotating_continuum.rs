@@ -135,8 +135,9 @@ fn quadratic_frequencies(M: &[f64; 3], C: &[[c64; 3]; 3], K: &[[c64; 3]; 3], pai
     let s = A.eigenvalues().unwrap();
     let scale = s.iter().map(|l| l.norm()).fold(0.0, f64::max);
     for l in &s {
-        // Conservative gyroscopic system: purely imaginary roots.
-        assert!(l.re.abs() <= 1e-9 * scale, "root {l}");
+        // Conservative gyroscopic system: purely imaginary roots, to round-off (measured
+        // 1.6e-16 of the largest root; bound 2e-15).
+        assert!(l.re.abs() <= 2e-15 * scale, "root {l}");
     }
     let mut f: Vec<f64> = s.iter().map(|l| l.im.abs() / (2.0 * PI)).collect();
     f.sort_by(f64::total_cmp);
