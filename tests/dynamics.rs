@@ -735,6 +735,9 @@ fn a_jittering_master_clock_changes_nothing() {
         jittered.advance_along(hk, &InputPath::hold(v)).unwrap();
     }
     assert!(longest > 1e-12, "the clock did not jitter above H ({longest:e})");
+    // A held path is its value, flat.
+    let probe = Inputs { base_fz: 1.5, hub_z: -2e-3, ..zero() };
+    assert_eq!((InputPath::hold(probe).at(0.7 * h), InputPath::hold(probe).rate(0.7 * h)), (probe, zero()));
     assert_eq!(exact.state().u, jittered.state().u);
     assert_eq!(jittered.factorisations(), 1);
 }
