@@ -286,6 +286,14 @@ fn sub_steps_and_the_factorisation_cache() {
         c.advance(h * (1.0 + (k % 3) as f64 * 2e-16), &target).unwrap();
     }
     assert_eq!(c.factorisations(), 2);
+    // The cache keeps the most recently used: one step size used between ten others, one each,
+    // stays (1 + 10 factorisations; evicting it would cost ten more).
+    let mut d = Integrator::new(c.system().clone(), Method::default(), 1.0, zero(), 0.0).unwrap();
+    for k in 1..=10 {
+        d.advance(1e-4, &target).unwrap();
+        d.advance(1e-4 + k as f64 * 1e-5, &target).unwrap();
+    }
+    assert_eq!(d.factorisations(), 11);
 }
 
 #[test]
@@ -735,6 +743,17 @@ fn a_jittering_master_clock_changes_nothing() {
         jittered.advance_along(hk, &InputPath::hold(v)).unwrap();
     }
     assert!(longest > 1e-12, "the clock did not jitter above H ({longest:e})");
+    // A parabola's slope at the end is reported as the rate.
+    let path = InputPath { value: zero(), d1: Inputs { hub_z: 2e-3, ..zero() }, d2: Inputs { hub_z: -4.0, ..zero() } };
+    let mut p = exact.clone();
+    p.advance_along(h, &path).unwrap();
+    assert_eq!(p.state().rates.hub_z, 2e-3 - 4.0 * h);
+    // A motion of the wrong size is refused, whichever part is wrong.
+    let n = exact.state().u.len();
+    assert!(
+        p.set_motion(&vec![0.0; n], &vec![0.0; n - 1]).is_err()
+            && p.set_motion(&vec![0.0; n + 1], &vec![0.0; n]).is_err()
+    );
     // A held path is its value, flat.
     let probe = Inputs { base_fz: 1.5, hub_z: -2e-3, ..zero() };
     assert_eq!((InputPath::hold(probe).at(0.7 * h), InputPath::hold(probe).rate(0.7 * h)), (probe, zero()));

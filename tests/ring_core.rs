@@ -581,3 +581,28 @@ fn load_continuation_reaches_the_single_step_state() {
     assert!(e.to_string().contains("leaves the model's range"), "{e}");
     assert!(ring.stationary(&NewtonOptions { max_displacement_ratio: 0.02, ..Default::default() }).is_ok());
 }
+
+/// The static contact stiffness (the FMU's longitudinal and vertical stiffness outputs): a point
+/// force at the base over the displacement of the base node along it, with the wheel centre
+/// held, against a dense LU solve of K (faer's partial-pivoting LU, not the sparse one) and the
+/// frame's unit vectors: equal to the round-off of two solves with K (measured 5.9e-13 and
+/// 1.2e-13; bound 3e-12).
+#[test]
+fn contact_stiffness_is_the_inverse_base_compliance() {
+    let (ring, m) = solve(RingParams::paper_load_case(), Scheme::Staggered);
+    let k = m.contact_stiffness().unwrap();
+    let lu = m.K.to_dense().partial_piv_lu();
+    for (dir, (fx, fz)) in [(1.0, 0.0), (0.0, 1.0)].into_iter().enumerate() {
+        let f = ring.base_force_vector(fx, fz);
+        let x = lu.solve(Mat::<f64>::from_fn(f.len(), 1, |i, _| f[i]));
+        let (er, et) = (frame::e_r(0.0), frame::e_theta(0.0));
+        let along = x[(0, 0)] * er[dir] + x[(1, 0)] * et[dir];
+        let expected = 1.0 / along;
+        println!(
+            "contact stiffness [{dir}]: {:.6e} N/m, dense {expected:.6e} N/m ({:.1e})",
+            k[dir],
+            (k[dir] - expected).abs() / expected
+        );
+        assert!(expected > 0.0 && (k[dir] - expected).abs() <= 3e-12 * expected, "{} vs {expected}", k[dir]);
+    }
+}
