@@ -306,13 +306,14 @@ fn an_impossible_load_ends_in_a_clear_error() {
     assert!(e.last_residual.is_finite());
     let msg = err.to_string();
     assert!(msg.contains("load fraction") && msg.contains("residual"), "{msg}");
-    // Continuation steps must be in (0, 1]: a zero step is refused by name.
-    for (name, opts) in [
-        ("initial_step", NewtonOptions { initial_step: 0.0, ..Default::default() }),
-        ("min_step", NewtonOptions { min_step: 0.0, ..Default::default() }),
+    // Continuation steps must be in (0, 1] and tolerances > 0: zero is refused by name.
+    for (name, opts, range) in [
+        ("initial_step", NewtonOptions { initial_step: 0.0, ..Default::default() }, "(0, 1]"),
+        ("min_step", NewtonOptions { min_step: 0.0, ..Default::default() }, "(0, 1]"),
+        ("tol_residual", NewtonOptions { tol_residual: 0.0, ..Default::default() }, "> 0"),
     ] {
         let e = ring.stationary(&opts).unwrap_err().to_string();
-        assert!(e.contains(name) && e.contains("(0, 1]"), "{e}");
+        assert!(e.contains(name) && e.contains(range), "{e}");
     }
 }
 
