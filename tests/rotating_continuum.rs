@@ -230,6 +230,14 @@ fn symbol(a: &Mat<f64>, nodes: usize, n: i32) -> [[c64; 3]; 3] {
 const RICHARDSON_SYMBOL: f64 = 0.05;
 const RICHARDSON_MODES: f64 = 5e-3;
 
+/// The coarse mesh's node spacing h, rad.
+const H128: f64 = 2.0 * PI / 128.0;
+
+/// ((n^2 + 1) h^2)^2 at h = H128: the size of the fourth-order term left by Richardson.
+fn fourth_order(n: usize) -> f64 {
+    (((n * n + 1) as f64) * H128 * H128).powi(2)
+}
+
 /// Every entry of the discrete K, C, M at wave number n against the continuum operators. The
 /// staggered scheme's symbols differ from the continuum by O((n h)^2) (mid-point differences
 /// 2 sin(n h / 2) / h for d/dtheta, averages cos(n h / 2)), so the Richardson combination must
@@ -258,7 +266,6 @@ fn symbols_converge(scheme: Scheme) {
                 (nodes, [m.K.to_dense(), m.C.to_dense(), m.M.to_dense()])
             })
             .collect();
-        let h128 = 2.0 * PI / 128.0;
         let mut worst = [0.0f64; 3];
         let mut worst_raw = [0.0f64; 3];
         for n in 0..=8i32 {
@@ -282,7 +289,7 @@ fn symbols_converge(scheme: Scheme) {
                         let exact = reference[r][c];
                         let richardson = (fine[r][c] * 4.0 - coarse[r][c]) / 3.0;
                         let scale = exact.norm().max(1e-6 * big);
-                        let nh4 = ((n * n + 1) as f64 * h128 * h128).powi(2);
+                        let nh4 = fourth_order(n as usize);
                         let err = (richardson - exact).norm() / scale / nh4;
                         let raw = (fine[r][c] - exact).norm() / scale;
                         worst[which] = worst[which].max(err);
@@ -334,15 +341,14 @@ fn rotating_pressurised_modes_converge_to_the_continuum() {
                     by_n[k][n]
                 );
             }
-            let h = 2.0 * PI / 128.0;
             for (j, &fc) in exact.iter().enumerate() {
                 let (f128, f256) = (by_n[0][n][j], by_n[1][n][j]);
                 let (e128, e256) = ((f128 - fc) / fc, (f256 - fc) / fc);
-                let nh2 = ((n.max(1) as f64) * h).powi(2);
+                let nh2 = ((n.max(1) as f64) * H128).powi(2);
                 worst_c = worst_c.max(e128.abs() / nh2);
                 assert!(e128.abs() < 0.2 * nh2, "{name}, n = {n}: {f128} Hz at N = 128 vs {fc} Hz ({e128:.2e})");
                 let rich = ((4.0 * f256 - f128) / 3.0 - fc) / fc;
-                let nh4 = ((n * n + 1) as f64 * h * h).powi(2);
+                let nh4 = fourth_order(n);
                 worst_rich = worst_rich.max(rich.abs() / nh4);
                 assert!(
                     rich.abs() < RICHARDSON_MODES * nh4,
@@ -369,7 +375,6 @@ fn rotating_pressurised_modes_converge_to_the_continuum() {
 /// 1e-3 ((n^2 + 1) h^2)^2 (f + f0), is 3 times the worst measured (3.2e-4).
 #[test]
 fn pressure_and_speed_dependence_of_the_bending_pairs() {
-    let h = 2.0 * PI / 128.0;
     let richardson = |p: RingParams| -> Vec<Vec<f64>> {
         let [coarse, fine] =
             [128usize, 256].map(|nodes| discrete_by_wave_number(&linearise(p.with_nodes(nodes)).2, 6, 1000.0, 40));
@@ -383,7 +388,7 @@ fn pressure_and_speed_dependence_of_the_bending_pairs() {
         let d = richardson(p);
         for n in 2..=6 {
             let (c0, c) = (continuum_frequencies(&base, n), continuum_frequencies(&p, n));
-            let nh4 = (((n * n + 1) as f64) * h * h).powi(2);
+            let nh4 = fourth_order(n);
             for j in 0..2 {
                 let (shift_d, shift_c) = (d[n][j] - reference[n][j], c[j] - c0[j]);
                 let err = (shift_d - shift_c).abs() / (nh4 * (c[j] + c0[j]));
