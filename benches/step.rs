@@ -7,7 +7,9 @@ use std::time::Instant;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::linalg::solvers::SolveCore;
 use faer::{Conj, MatMut};
-use ringtire::dynamics::{Extrapolation, InputSamples, Inputs, Integrator, LinearRing, LinearSystem, Method, Rayleigh};
+use ringtire::dynamics::{
+    Extrapolation, InputSamples, Integrator, LinearRing, LinearSystem, Method, Rayleigh, RingInputs,
+};
 use ringtire::sparse::{CscMat, SparseLu};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
@@ -79,8 +81,8 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("newmark step");
     for nodes in [128usize, 1024] {
         let sys = system(nodes);
-        let mut it = Integrator::new(sys.clone(), Method::default(), DT, Inputs::default(), 0.0).unwrap();
-        let inputs = Inputs { base_fz: 10.0, ..Default::default() };
+        let mut it = Integrator::new(sys.clone(), Method::default(), DT, RingInputs::default(), 0.0).unwrap();
+        let inputs = RingInputs { base_fz: 10.0, ..Default::default() };
         group.bench_with_input(BenchmarkId::new("integrator (block LU)", nodes), &nodes, |b, _| {
             b.iter(|| it.advance(DT, &inputs).unwrap())
         });
@@ -92,7 +94,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 k += 1;
                 let hub_z = 1e-5 * (1e-2 * k as f64).sin();
-                moving.advance(DT, &Inputs { hub_z, ..inputs }).unwrap()
+                moving.advance(DT, &RingInputs { hub_z, ..inputs }).unwrap()
             })
         });
         // The same, as the FMU does it (FMI timing): the value at the step's start, continued
@@ -109,10 +111,10 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| {
                     k2 += 1;
                     let t = k2 as f64 * DT;
-                    let value = Inputs { hub_z: 1e-5 * (1e-2 * k2 as f64).sin(), ..inputs };
-                    let path = samples.path(t, &value, &[None; 6], &[None; 6], DT, Extrapolation::Quadratic);
+                    let value = RingInputs { hub_z: 1e-5 * (1e-2 * k2 as f64).sin(), ..inputs };
+                    let path = samples.path(t, &value, &[None; 5], &[None; 5], DT, Extrapolation::Quadratic);
                     fmi.advance_along(DT, &path).unwrap();
-                    samples.record(t, &value, &[None; 6]);
+                    samples.record(t, &value, &[None; 5]);
                 })
             },
         );

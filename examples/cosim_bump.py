@@ -13,56 +13,40 @@ Run with ./scripts/cosim (which builds the FMUs, the CLI and the Python environm
 
 import argparse
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
+import cosim_example as ex  # the examples' common part; puts python/ on the module path
 
-import ringtire_cosim as rc  # noqa: E402
+rc = ex.rc
+
+
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--height", type=float, default=0.01, help="bump height, m (0.01)")
+    ap.add_argument("--length", type=float, default=0.2, help="bump length, m (0.2)")
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--height", type=float, default=0.01, help="bump height, m (0.01)")
-    ap.add_argument("--length", type=float, default=0.2, help="bump length, m (0.2)")
-    ap.add_argument("--duration", type=float, default=3.0, help="simulated time, s (3)")
-    ap.add_argument("--step", type=float, default=1e-4, help="communication step, s (1e-4)")
-    ap.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi")
-    ap.add_argument("--derivatives", action="store_true",
-                    help="also set the input derivatives (road secant, partners' output derivatives)")
-    ap.add_argument("--csv", type=Path, default=ROOT / "target" / "cosim" / "bump.csv")
-    args = ap.parse_args()
+    args = ex.parse_args(__doc__, add_arguments, duration=3.0, csv_name="bump.csv")
+    v = ex.SPEED
 
-    sc = rc.Scenario(
-        road=rc.Road("bump", bump_height=args.height, bump_length=args.length, bump_start=1.0),
-        duration=args.duration,
-        tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
-    )
-    try:
-        run = rc.run_scenario(sc, args.step, scheme=args.scheme, derivatives=args.derivatives)
-    except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    def describe_road(sc: rc.Scenario, run: rc.ScenarioRun) -> str:
+        return (f"road: {args.height * 1e3:g} mm x {args.length:g} m bump at 1 m, speed {v:.1f} m/s "
+                f"(on the bump {1.0 / v * 1e3:.1f}-{(1.0 + args.length) / v * 1e3:.1f} ms)")
+
+    road = rc.Road("bump", bump_height=args.height, bump_length=args.length, bump_start=1.0)
+    ran = ex.run(args, road, describe_road)
+    if ran is None:
         return 1
-    road, hist, ref, summary, wall = run.road, run.cosim, run.reference, run.summary, run.wall_s
-
-    v = 100.0 * 0.285
-    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}{', derivatives' if args.derivatives else ''}), h = {args.step:g} s, "
-          f"{sc.steps(args.step)} steps in {wall:.2f} s")
-    print(f"road: {args.height * 1e3:g} mm x {args.length:g} m bump at 1 m, speed {v:.1f} m/s "
-          f"(on the bump {1.0 / v * 1e3:.1f}-{(1.0 + args.length) / v * 1e3:.1f} ms)")
-    print(rc.format_summary(hist, ref, sc.load))
+    _, run = ran
     t_free = (1.0 + args.length) / v + 0.008
     if args.duration >= t_free + 2.0:
         print("  modes (matrix pencil of the free response)  co-simulation    eigenvalue")
-        for label, est, eig in zip(("body", "wheel hop"), rc.body_and_wheel_hop_modes(hist, t_free),
-                                   summary["modes"]):
+        for label, est, eig in zip(("body", "wheel hop"), rc.body_and_wheel_hop_modes(run.cosim, t_free),
+                                   run.summary["modes"]):
             print(f"  {label:10s} frequency (Hz)       {est.frequency_hz:16.4f} {eig['frequency_hz']:13.4f}"
                   f"  ({est.frequency_hz / eig['frequency_hz'] - 1:+.3%})")
             print(f"  {label:10s} damping ratio        {est.damping_ratio:16.4f} {eig['damping_ratio']:13.4f}"
                   f"  ({est.damping_ratio / eig['damping_ratio'] - 1:+.2%})")
-    path = hist.to_csv(args.csv)
-    print(f"time histories ({', '.join(rc.COLUMNS)}) written to {path}")
-    return 0
+    return ex.write_csv(args, run)
 
 
 if __name__ == "__main__":

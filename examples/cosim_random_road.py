@@ -13,60 +13,44 @@ Run with ./scripts/cosim, or
 
 import argparse
 import sys
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
+import cosim_example as ex  # the examples' common part; puts python/ on the module path
 
-import ringtire_cosim as rc  # noqa: E402
+rc = ex.rc
 
 
 def rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean(np.square(x))))
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--road-class", default="B", help="ISO 8608 class A-H (B)")
     ap.add_argument("--seed", type=int, default=1, help="road realisation (1)")
-    ap.add_argument("--duration", type=float, default=2.0, help="simulated time, s (2)")
-    ap.add_argument("--step", type=float, default=1e-4, help="communication step, s (1e-4)")
-    ap.add_argument("--scheme", choices=["jacobi", "gauss-seidel"], default="jacobi")
-    ap.add_argument("--derivatives", action="store_true",
-                    help="also set the input derivatives (road secant, partners' output derivatives)")
-    ap.add_argument("--csv", type=Path, default=ROOT / "target" / "cosim" / "random_road.csv")
-    args = ap.parse_args()
 
-    sc = rc.Scenario(
-        road=rc.Road("random", road_class=args.road_class, seed=args.seed, fade=2.0),
-        duration=args.duration,
-        tyre={"Omega": 100.0},  # the FMU's default light damping of the ring stays on
-    )
-    try:
-        run = rc.run_scenario(sc, args.step, scheme=args.scheme, derivatives=args.derivatives)
-    except (rc.MissingArtefactError, rc.CosimError, RuntimeError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
+
+def describe_road(sc: rc.Scenario, run: rc.ScenarioRun) -> str:
+    v, road = ex.SPEED, run.road
+    return (f"road: ISO 8608 class {sc.road.road_class}, seed {sc.road.seed}, {v * sc.duration:.0f} m at "
+            f"{v:.1f} m/s; height RMS {rms(road) * 1e3:.2f} mm, range {road.min() * 1e3:+.2f} .. "
+            f"{road.max() * 1e3:+.2f} mm")
+
+
+def main() -> int:
+    args = ex.parse_args(__doc__, add_arguments, duration=2.0, csv_name="random_road.csv")
+    ran = ex.run(args, rc.Road("random", road_class=args.road_class, seed=args.seed, fade=2.0), describe_road)
+    if ran is None:
         return 1
-    road, hist, ref, wall = run.road, run.cosim, run.reference, run.wall_s
-
-    v = 100.0 * 0.285
-    print(f"RingTire + QuarterCar co-simulation (fmpy, {args.scheme}{', derivatives' if args.derivatives else ''}), h = {args.step:g} s, "
-          f"{sc.steps(args.step)} steps in {wall:.2f} s")
-    print(f"road: ISO 8608 class {sc.road.road_class}, seed {sc.road.seed}, {v * args.duration:.0f} m at "
-          f"{v:.1f} m/s; height RMS {rms(road) * 1e3:.2f} mm, range {road.min() * 1e3:+.2f} .. "
-          f"{road.max() * 1e3:+.2f} mm")
-    print(rc.format_summary(hist, ref, sc.load))
+    sc, run = ran
+    hist, ref = run.cosim, run.reference
     for label, unit, a, b in (
         ("RMS hubFz - load", "N", rms(hist.hubFz - sc.load), rms(ref.hubFz - sc.load)),
         ("RMS bodyAcc", "m/s2", rms(hist.bodyAcc), rms(ref.bodyAcc)),
         ("RMS suspension travel", "mm", rms(hist.hubZ - hist.bodyZ) * 1e3, rms(ref.hubZ - ref.bodyZ) * 1e3),
     ):
         print(f"  {label + ' (' + unit + ')':24s} {a:14.4f} {b:12.4f} {(a / b - 1) * 100:+9.3f} %")
-    path = hist.to_csv(args.csv)
-    print(f"time histories ({', '.join(rc.COLUMNS)}) written to {path}")
-    return 0
+    return ex.write_csv(args, run)
 
 
 if __name__ == "__main__":

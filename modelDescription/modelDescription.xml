@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{abf14a52-e564-d768-112c-918e4f7c57f3}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RingTire" guid="{6aa25b2d-4fcd-1db4-9968-f4183fe0776b}" description="Nonlinear circular ring tire model with rotating effects (Vu, Duhamel, Abbadi, Yin, Gaudin): rolling-tire vibrations 0-400 Hz about the loaded, rotating stationary state" author="RingTire developers" version="0.1.0" license="MIT OR Apache-2.0" generationTool="RingTire 0.1.0 (fmi2-cs)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RingTire" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="1" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="Pa">
@@ -101,11 +101,11 @@
       <Real declaredType="Length" min="0.01" max="10.0" start="0.285"/>
     </ScalarVariable>
     <!-- index="4" -->
-    <ScalarVariable name="thickness" valueReference="3" description="Thickness e of the tread beam (0 &lt; e &lt;= R/2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="thickness" valueReference="3" description="Thickness e of the tread beam; must be &gt; 0 and &lt;= R/2" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" min="0.0" max="5.0" start="0.01"/>
     </ScalarVariable>
     <!-- index="5" -->
-    <ScalarVariable name="width" valueReference="4" description="Width b of the tread beam (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="width" valueReference="4" description="Width b of the tread beam; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Length" min="0.0" max="10.0" start="0.085"/>
     </ScalarVariable>
     <!-- index="6" -->
@@ -113,11 +113,11 @@
       <Real declaredType="Ratio" min="-0.99" max="0.5" start="0.3"/>
     </ScalarVariable>
     <!-- index="7" -->
-    <ScalarVariable name="kR" valueReference="6" description="Radial sidewall stiffness per unit length of ring (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kR" valueReference="6" description="Radial sidewall stiffness per unit length of ring; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="SidewallStiffness" min="0.0" max="1000000000000.0" start="4350000.0"/>
     </ScalarVariable>
     <!-- index="8" -->
-    <ScalarVariable name="kTheta" valueReference="7" description="Tangential sidewall stiffness per unit length of ring (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kTheta" valueReference="7" description="Tangential sidewall stiffness per unit length of ring; must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="SidewallStiffness" min="0.0" max="1000000000000.0" start="319000.0"/>
     </ScalarVariable>
     <!-- index="9" -->
@@ -161,7 +161,7 @@
       <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index="19" -->
-    <ScalarVariable name="kContact" valueReference="17" description="Road contact stiffness between the base node and the road (contact = 2; &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="kContact" valueReference="17" description="Road contact stiffness between the base node and the road (contact = 2); must be &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real declaredType="Stiffness" min="0.0" max="1000000000000.0" start="2000000.0"/>
     </ScalarVariable>
     <!-- index="20" -->

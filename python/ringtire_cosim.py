@@ -73,13 +73,12 @@ COLUMNS = ("time", "roadZ", "hubFz", "hubZ", "bodyZ", "bodyAcc", "contactForce")
 #: RingTire's road mode (Integer parameter ``contact``).
 CONTACT_ROAD = 2
 
-#: The FMU parameter names understood by the monolithic reference, with their CLI flags.
-TYRE_FLAGS = {
-    "E": "--youngs-modulus", "rho": "--density", "R": "--radius", "thickness": "--thickness",
-    "width": "--width", "nu": "--poisson", "kR": "--k-r", "kTheta": "--k-theta",
-    "pressure": "--pressure", "Omega": "--omega", "load": "--load", "nodes": "--nodes",
-    "alphaM": "--alpha-m", "betaK": "--beta-k", "kContact": "--k-contact", "cContact": "--c-contact",
-}
+#: The FMU parameters the monolithic reference understands: ``ringtire coupled`` takes each as
+#: the flag ``--<name>`` (``scheme`` and ``nonlinear`` are translated below).
+TYRE_FLAGS = frozenset({
+    "E", "rho", "R", "thickness", "width", "nu", "kR", "kTheta", "pressure", "Omega", "load", "nodes",
+    "alphaM", "betaK", "kContact", "cContact",
+})
 #: FMU parameters of the co-simulation interface only (how an input is continued between
 #: communication points): the monolithic reference has no communication steps.
 INTERFACE_ONLY = frozenset({"inputExtrapolation"})
@@ -208,7 +207,7 @@ class Scenario:
                     args.append("--linear")
             elif name in TYRE_FLAGS:
                 v = str(int(value)) if name == "nodes" else repr(float(value))
-                args.append(f"{TYRE_FLAGS[name]}={v}")
+                args.append(f"--{name}={v}")
             else:
                 raise ValueError(f"tyre parameter {name!r} has no counterpart in `ringtire coupled`")
         for name, value in self.car.items():
@@ -222,9 +221,9 @@ class Scenario:
     def cli_road_args(self) -> List[str]:
         """Flags of ``ringtire road``: the road and the road speed (Omega, R)."""
         args = self.road.cli_args()
-        for name, flag in (("Omega", "--omega"), ("R", "--radius")):
+        for name in ("Omega", "R"):
             if name in self.tyre:
-                args.append(f"{flag}={float(self.tyre[name])!r}")
+                args.append(f"--{name}={float(self.tyre[name])!r}")
         return args
 
 

@@ -77,17 +77,35 @@ impl<const K: usize> Dual<K> {
         }
         Self { v: f, d }
     }
+
+    /// A linear operation (`+`, `-`) of two duals: `op` on the values and on each derivative.
+    #[inline]
+    fn linear(self, o: Self, op: impl Fn(f64, f64) -> f64) -> Self {
+        let mut d = self.d;
+        for (x, y) in d.iter_mut().zip(o.d.iter()) {
+            *x = op(*x, *y);
+        }
+        Self { v: op(self.v, o.v), d }
+    }
+}
+
+/// The values and the derivatives of the `R` outputs of a function evaluated on `K` seeded
+/// duals: the function and its Jacobian `jac[row][col]`.
+pub fn value_and_jacobian<const R: usize, const K: usize>(out: [Dual<K>; R]) -> ([f64; R], [[f64; K]; R]) {
+    let mut r = [0.0; R];
+    let mut j = [[0.0; K]; R];
+    for (row, o) in out.iter().enumerate() {
+        r[row] = o.v;
+        j[row] = o.d;
+    }
+    (r, j)
 }
 
 impl<const K: usize> Add for Dual<K> {
     type Output = Self;
     #[inline]
     fn add(self, o: Self) -> Self {
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d.iter()) {
-            *x += y;
-        }
-        Self { v: self.v + o.v, d }
+        self.linear(o, |x, y| x + y)
     }
 }
 
@@ -95,11 +113,7 @@ impl<const K: usize> Sub for Dual<K> {
     type Output = Self;
     #[inline]
     fn sub(self, o: Self) -> Self {
-        let mut d = self.d;
-        for (x, y) in d.iter_mut().zip(o.d.iter()) {
-            *x -= y;
-        }
-        Self { v: self.v - o.v, d }
+        self.linear(o, |x, y| x - y)
     }
 }
 

@@ -15,7 +15,6 @@ pub mod arnoldi;
 pub mod dynamics;
 pub mod error;
 pub mod ring;
-pub mod road;
 pub mod sparse;
 
 pub use error::{Error, Result};
@@ -24,4 +23,4 @@ pub use ring::frf::{Damping, FrfPoint};
 pub use ring::matrices::Matrices;
 pub use ring::modes::{Base, Mode};
 pub use ring::stationary::{NewtonOptions, StationaryState};
-pub use ring::{Ring, RingParams, Scheme};
+pub use ring::{ParamSpec, Ring, RingParams, Scheme, spec};

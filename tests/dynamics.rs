@@ -5,11 +5,14 @@ use std::sync::Arc;
 
 use faer::c64;
 use ringtire::dynamics::{
-    Contact, InputPath, Inputs, Integrator, IntegratorState, LinearRing, LinearSystem, MAX_SUBSTEPS, Method,
-    QuarterCar, QuarterCarParams, Rayleigh,
+    Contact, InputPath, Integrator, IntegratorState, LinearRing, LinearSystem, Method, Rayleigh, RingInputs, Signals,
 };
 use ringtire::ring::frame;
 use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
+
+#[path = "support/tiny_steps.rs"]
+mod tiny_steps;
+use tiny_steps::{TINY_STEPS, half_step_of_the_response, max_difference, tiny_step_run};
 
 fn system(params: RingParams, rayleigh: Rayleigh) -> Arc<LinearRing> {
     let ring = Ring::new(params, Scheme::Staggered).unwrap();
@@ -23,8 +26,8 @@ fn unloaded() -> RingParams {
 
 const LIGHT: Rayleigh = Rayleigh { alpha_m: 10.0, beta_k: 2e-5 };
 
-fn zero() -> Inputs {
-    Inputs::default()
+fn zero() -> RingInputs {
+    RingInputs::default()
 }
 
 #[test]
@@ -130,7 +133,7 @@ fn simulated_transfer(sys: &Arc<LinearRing>, method: Method, f_hz: f64, dt: f64,
     let mut max_u: f64 = 0.0;
     for k in 1..=steps {
         let tk = k as f64 * dt;
-        it.advance(dt, &Inputs { base_fz: amplitude * (w * tk).sin(), ..zero() }).unwrap();
+        it.advance(dt, &RingInputs { base_fz: amplitude * (w * tk).sin(), ..zero() }).unwrap();
         max_u = max_u.max(it.state().u.iter().fold(0.0, |m, x| m.max(x.abs())));
         if k >= fit_from {
             t.push(tk);
@@ -213,7 +216,7 @@ fn generalized_alpha_damps_grid_modes_and_keeps_the_audio_band() {
                 let t = k as f64 * dt;
                 let ramp = if t < 0.02 { (0.5 - 0.5 * (PI * t / 0.02).cos()).powi(2) } else { 1.0 };
                 let f: f64 = [60.0, 180.0, 330.0, 395.0].iter().map(|fk| (2.0 * PI * fk * t).sin()).sum();
-                it.advance(dt, &Inputs { base_fz: 50.0 * ramp * f, ..zero() }).unwrap();
+                it.advance(dt, &RingInputs { base_fz: 50.0 * ramp * f, ..zero() }).unwrap();
                 it.outputs().hub_fz - load
             })
             .collect::<Vec<f64>>()
@@ -238,10 +241,10 @@ fn a_static_hub_displacement_moves_the_free_ring_rigidly() {
     let dz = 1e-3;
     for k in 1..=500 {
         let s = (k as f64 / 500.0).min(1.0);
-        it.advance(1e-3, &Inputs { hub_z: dz * s * s * (3.0 - 2.0 * s), ..zero() }).unwrap();
+        it.advance(1e-3, &RingInputs { hub_z: dz * s * s * (3.0 - 2.0 * s), ..zero() }).unwrap();
     }
     for _ in 0..1500 {
-        it.advance(1e-3, &Inputs { hub_z: dz, ..zero() }).unwrap();
+        it.advance(1e-3, &RingInputs { hub_z: dz, ..zero() }).unwrap();
     }
     let out = it.outputs();
     let q = &sys.matrices.q_stationary;
@@ -262,7 +265,7 @@ fn a_static_hub_displacement_moves_the_free_ring_rigidly() {
 #[test]
 fn sub_steps_and_the_factorisation_cache() {
     let sys = system(RingParams::paper_load_case(), LIGHT);
-    let target = Inputs { base_fz: 100.0, hub_x: 1e-4, ..zero() };
+    let target = RingInputs { base_fz: 100.0, hub_x: 1e-4, ..zero() };
     // One request of 1 ms with maxStep 0.1 ms ...
     let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     a.advance(1e-3, &target).unwrap();
@@ -270,7 +273,7 @@ fn sub_steps_and_the_factorisation_cache() {
     // ... equals ten requests of 0.1 ms along the same linear input ramp.
     let mut b = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     for j in 1..=10 {
-        b.advance(1e-4, &Inputs::lerp(&zero(), &target, j as f64 / 10.0)).unwrap();
+        b.advance(1e-4, &RingInputs::lerp(&zero(), &target, j as f64 / 10.0)).unwrap();
     }
     let scale = a.state().u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let diff = a.state().u.iter().zip(&b.state().u).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
@@ -304,27 +307,24 @@ fn a_restored_state_reproduces_a_run_with_jittered_step_sizes_bit_for_bit() {
             .map(|k| {
                 // Step sizes as a master's clock makes them: differences of accumulated times.
                 let (t0, t1) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
-                it.advance(t1 - t0, &Inputs { base_fz: 100.0 * (k as f64).sin(), ..zero() }).unwrap();
+                it.advance(t1 - t0, &RingInputs { base_fz: 100.0 * (k as f64).sin(), ..zero() }).unwrap();
                 it.outputs().hub_fz
             })
             .collect()
     };
     let mut a = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
     drive(&mut a, 0, 20);
-    // Through the byte encoding.
-    let mut bytes = Vec::new();
-    a.state().encode(&mut bytes);
-    let saved = IntegratorState::decode(&bytes, sys.dim()).unwrap();
-    assert_eq!(&saved, a.state());
-    assert!(
-        IntegratorState::decode(&bytes[..bytes.len() - 1], sys.dim()).unwrap_err().to_string().contains("truncated")
-    );
-    assert!(IntegratorState::decode(&bytes, sys.dim() - 3).is_err());
-    bytes.push(0);
-    assert!(IntegratorState::decode(&bytes, sys.dim()).unwrap_err().to_string().contains("trailing"));
+    // (Its encoding in FMU states is tested with the codec, in fmu/dynamics.)
+    let saved: IntegratorState<RingInputs> = a.state().clone();
     let tail = drive(&mut a, 20, 60);
     // A fresh integrator (empty factorisation cache) continues from the saved state.
     let mut b = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
+    // A state of another size, or with more step sizes than the cache holds, is refused.
+    let n = saved.u.len();
+    let short = IntegratorState { v: vec![0.0; n - 3], ..saved.clone() };
+    assert!(b.restore(&short).unwrap_err().to_string().contains("wrong size"));
+    let many = IntegratorState { steps: vec![1e-4; 7], ..saved.clone() };
+    assert!(b.restore(&many).unwrap_err().to_string().contains("7 canonical step sizes"));
     b.restore(&saved).unwrap();
     assert_eq!(drive(&mut b, 20, 60), tail);
 }
@@ -333,12 +333,12 @@ fn a_restored_state_reproduces_a_run_with_jittered_step_sizes_bit_for_bit() {
 fn an_input_outside_the_linear_range_is_refused() {
     let sys = system(RingParams::paper_load_case(), LIGHT);
     let mut it = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
-    it.advance(1e-3, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+    it.advance(1e-3, &RingInputs { base_fz: 100.0, ..zero() }).unwrap();
     let before = it.state().clone();
-    let e = it.advance(1e-3, &Inputs { base_fz: 1e7, ..zero() }).unwrap_err();
+    let e = it.advance(1e-3, &RingInputs { base_fz: 1e7, ..zero() }).unwrap_err();
     assert!(e.to_string().contains("exceeds R/2"), "{e}");
     assert_eq!(it.state(), &before);
-    let e = it.advance(1e-3, &Inputs { base_fz: 1e160, ..zero() }).unwrap_err();
+    let e = it.advance(1e-3, &RingInputs { base_fz: 1e160, ..zero() }).unwrap_err();
     assert!(e.to_string().contains("R/2") || e.to_string().contains("finite"), "{e}");
     assert_eq!(it.state(), &before);
 }
@@ -358,18 +358,18 @@ fn bad_settings_are_errors_not_nan_states() {
     }
     assert!(Integrator::new(sys.clone(), Method::default(), 0.0, zero(), 0.0).is_err());
     assert!(
-        Integrator::new(sys.clone(), Method::default(), 1e-4, Inputs { base_fx: f64::NAN, ..zero() }, 0.0).is_err()
+        Integrator::new(sys.clone(), Method::default(), 1e-4, RingInputs { base_fx: f64::NAN, ..zero() }, 0.0).is_err()
     );
     assert!(LinearRing::new(sys.matrices.clone(), Rayleigh { alpha_m: -1.0, beta_k: 0.0 }).is_err());
     let mut it = Integrator::new(sys, Method::default(), 1e-4, zero(), 0.0).unwrap();
-    it.advance(1e-4, &Inputs { base_fz: 10.0, ..zero() }).unwrap();
+    it.advance(1e-4, &RingInputs { base_fz: 10.0, ..zero() }).unwrap();
     let before = it.state().clone();
     for (h, inputs) in [
         (0.0, zero()),
         (-1e-4, zero()),
         (f64::NAN, zero()),
-        (1e-4, Inputs { base_fz: f64::NAN, ..zero() }),
-        (1e-4, Inputs { hub_z: f64::INFINITY, ..zero() }),
+        (1e-4, RingInputs { base_fz: f64::NAN, ..zero() }),
+        (1e-4, RingInputs { hub_z: f64::INFINITY, ..zero() }),
     ] {
         let e = it.advance(h, &inputs).unwrap_err();
         assert!(!e.to_string().is_empty());
@@ -408,39 +408,6 @@ fn a_decayed_vibration_is_exactly_zero_not_subnormal() {
     assert!(smallest_kept >= ringtire::dynamics::FLUSH_BELOW, "values below the flush level were kept");
 }
 
-/// The issue-11 scenario at the integrator: 400 steps of 1e-4 s (a base force of 100 N from step
-/// 100), optionally a change of the inputs, one step of `tiny` s (none if `tiny` is None), then
-/// 200 steps of 1e-4 s with the inputs held. Returns the outputs of the 200 steps.
-fn tiny_step_run<S: LinearSystem>(
-    sys: &Arc<S>,
-    method: Method,
-    before: Inputs,
-    change: Inputs,
-    tiny: Option<f64>,
-    out: impl Fn(&Integrator<S>) -> f64,
-) -> Vec<f64> {
-    let mut it = Integrator::new(sys.clone(), method, 1e-4, zero(), 0.0).unwrap();
-    for k in 0..400 {
-        it.advance(1e-4, &if k >= 100 { before } else { zero() }).unwrap();
-    }
-    if let Some(h) = tiny {
-        it.advance(h, &change).unwrap();
-        assert!(out(&it).is_finite());
-    }
-    (0..200)
-        .map(|_| {
-            it.advance(1e-4, &change).unwrap();
-            out(&it)
-        })
-        .collect()
-}
-
-fn max_difference(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-}
-
-const TINY_STEPS: [f64; 4] = [1e-12, 5.7e-15, 1e-16, 5e-324];
-
 /// A step far below maxStep, down to the smallest positive double, changes nothing it should
 /// not: the acceleration form loses no digit as dt -> 0 (the displacement form divided the
 /// round-off of u by beta dt^2 = 1e-29 s^2 at 5.7e-15 s). A 1 um wheel-centre jump within the
@@ -450,8 +417,8 @@ const TINY_STEPS: [f64; 4] = [1e-12, 5.7e-15, 1e-16, 5e-324];
 fn tiny_steps_leave_the_ring_as_it_was() {
     let sys = system(RingParams::paper_load_case(), LIGHT);
     let load = sys.matrices.ring.params().F;
-    let base = Inputs { base_fz: 100.0, ..zero() };
-    let jump = Inputs { hub_z: 1e-6, ..base };
+    let base = RingInputs { base_fz: 100.0, ..zero() };
+    let jump = RingInputs { hub_z: 1e-6, ..base };
     let hub_fz = |it: &Integrator<LinearRing>| it.outputs().hub_fz;
     let plain = tiny_step_run(&sys, Method::default(), base, base, None, hub_fz);
     let jumped = tiny_step_run(&sys, Method::default(), base, jump, None, hub_fz);
@@ -507,17 +474,17 @@ fn an_input_jump_in_a_vanishing_step_is_the_damper_impulse() {
     // and damper forces of its vibration), which act for h: measured 29 N (hubZ) and 1.8 N
     // (roadZ) equivalent.
     let cases = [
-        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..zero() }, LIGHT.beta_k * sys.s_hub_zz() * dz, 150.0),
-        ("roadZ", on_road, Inputs { road_z: dr, ..zero() }, contact.damping * dr, 10.0),
+        ("hubZ", sys.clone(), RingInputs { hub_z: dz, ..zero() }, LIGHT.beta_k * sys.s_hub_zz() * dz, 150.0),
+        ("roadZ", on_road, RingInputs { road_z: dr, ..zero() }, contact.damping * dr, 10.0),
     ];
     for (name, sys, jump, expected, other_forces) in cases {
         for h in TINY_STEPS {
             let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
             for _ in 0..50 {
-                it.advance(1e-4, &Inputs { base_fz: 100.0, ..zero() }).unwrap();
+                it.advance(1e-4, &RingInputs { base_fz: 100.0, ..zero() }).unwrap();
             }
             let p0 = vertical_momentum(&sys, &it.state().v);
-            it.advance(h, &Inputs { base_fz: 100.0, ..jump }).unwrap();
+            it.advance(h, &RingInputs { base_fz: 100.0, ..jump }).unwrap();
             let dp = vertical_momentum(&sys, &it.state().v) - p0;
             println!(
                 "{name} jump of 1 um in {h:e} s: momentum change {dp:.6e} N s, expected {expected:.6e} N s ({:+.1e})",
@@ -541,7 +508,7 @@ fn an_input_jump_in_a_vanishing_step_is_the_damper_impulse() {
 fn tiny_steps_with_generalised_alpha_stay_bounded() {
     let sys = system(RingParams::paper_load_case(), LIGHT);
     let load = sys.matrices.ring.params().F;
-    let base = Inputs { base_fz: 100.0, ..zero() };
+    let base = RingInputs { base_fz: 100.0, ..zero() };
     let hub_fz = |it: &Integrator<LinearRing>| it.outputs().hub_fz;
     let alpha = Method::GeneralizedAlpha { rho_inf: 0.8 };
     let plain = tiny_step_run(&sys, alpha, base, base, None, hub_fz);
@@ -563,51 +530,6 @@ fn tiny_steps_with_generalised_alpha_stay_bounded() {
     }
 }
 
-/// The quarter car through the same scenario (its input is the tyre's force on the wheel
-/// centre): a tiny step changes none of its outputs beyond round-off, and a 10 N change of
-/// the input within it (a force, not a motion: no impulse) moves the outputs by what its
-/// earlier arrival explains (measured: 1.00 times the half-step estimate).
-#[test]
-fn tiny_steps_leave_the_quarter_car_as_it_was() {
-    let qc = Arc::new(QuarterCar::new(QuarterCarParams::default()).unwrap());
-    let fz = qc.params.static_hub_force();
-    let base = Inputs { hub_force_z: fz + 100.0, ..zero() };
-    let change = Inputs { hub_force_z: fz + 110.0, ..zero() };
-    type Output = fn(&Integrator<QuarterCar>) -> f64;
-    let outputs: [(&str, Output); 3] = [
-        ("hubZ", |it| it.outputs().hub_z),
-        ("bodyZ", |it| it.outputs().body_z),
-        ("bodyAcc", |it| it.outputs().body_acc),
-    ];
-    for (name, out) in outputs {
-        let plain = tiny_step_run(&qc, Method::default(), base, base, None, out);
-        let changed = tiny_step_run(&qc, Method::default(), base, change, None, out);
-        let peak = plain.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        for h in TINY_STEPS {
-            let d0 = max_difference(&tiny_step_run(&qc, Method::default(), base, base, Some(h), out), &plain);
-            let d1 = max_difference(&tiny_step_run(&qc, Method::default(), base, change, Some(h), out), &changed);
-            println!(
-                "quarter car {name}, tiny step {h:e} s: changed by {:.2e} of its peak, with the input change {:.2e}",
-                d0 / peak,
-                d1 / peak
-            );
-            // Measured: d0 0 to 3.4e-11 of the peak (bound 1.5e-10); d1 1.000 to 1.005 times the
-            // half-step estimate (bound 1.2) and 3.4e-6 to 4.7e-5 of the peak (bound 2e-4).
-            assert!(d0 < 1.5e-10 * peak, "{name}, {h:e}: {d0:e}");
-            assert!(d1 < 1.2 * half_step_of_the_response(&changed, &plain), "{name}, {h:e} with the change: {d1:e}");
-            assert!(d1 < 2e-4 * peak, "{name}, {h:e} with the input change: {d1:e}");
-        }
-    }
-}
-
-/// Half a step of the response to a change: max over k of |r_{k+1} - r_k| / 2 with r the
-/// difference of the runs with and without the change. A change that lands within a vanishing
-/// step instead of being ramped over the next step arrives on average half a step earlier.
-fn half_step_of_the_response(changed: &[f64], plain: &[f64]) -> f64 {
-    let r: Vec<f64> = changed.iter().zip(plain).map(|(a, b)| a - b).collect();
-    r.windows(2).fold(0.0f64, |m, w| m.max(0.5 * (w[1] - w[0]).abs()))
-}
-
 // ------------------------------------------------------------------------------------------
 // Inputs set at a communication point (FMI timing, issue 12): jumps and paths.
 
@@ -622,11 +544,11 @@ fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
     let contact = Contact { stiffness: 2e6, damping: 50.0 };
     let on_road = Arc::new(LinearRing::clone(&sys).with_contact(contact).unwrap());
     let (dz, dr) = (1e-6, 1e-6);
-    let base = Inputs { base_fz: 100.0, ..zero() };
+    let base = RingInputs { base_fz: 100.0, ..zero() };
     let cases = [
-        ("hubZ", sys.clone(), Inputs { hub_z: dz, ..base }, LIGHT.beta_k * sys.s_hub_zz() * dz),
-        ("roadZ", on_road, Inputs { road_z: dr, ..base }, contact.damping * dr),
-        ("baseFz", sys.clone(), Inputs { base_fz: 150.0, ..base }, 0.0),
+        ("hubZ", sys.clone(), RingInputs { hub_z: dz, ..base }, LIGHT.beta_k * sys.s_hub_zz() * dz),
+        ("roadZ", on_road, RingInputs { road_z: dr, ..base }, contact.damping * dr),
+        ("baseFz", sys.clone(), RingInputs { base_fz: 150.0, ..base }, 0.0),
     ];
     for (name, sys, jump, expected) in cases {
         let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
@@ -653,7 +575,7 @@ fn an_input_jump_is_the_damper_impulse_and_keeps_the_balance() {
         // Two jumps add up to the jump to the last value.
         let mut twice = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
         twice.restore(&before).unwrap();
-        twice.set_inputs(&Inputs::lerp(&base, &jump, 0.3)).unwrap();
+        twice.set_inputs(&RingInputs::lerp(&base, &jump, 0.3)).unwrap();
         twice.set_inputs(&jump).unwrap();
         for (a, b) in [(&twice.state().v, &st.v), (&twice.state().a, &st.a)] {
             let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -674,13 +596,13 @@ fn advancing_along_a_line_is_advancing_to_its_end() {
         let mut prev = zero();
         for k in 1..=200 {
             let t = k as f64 * h;
-            let next = Inputs {
+            let next = RingInputs {
                 base_fz: 100.0 * (2.0 * PI * 90.0 * t).sin(),
                 hub_z: 1e-4 * (2.0 * PI * 30.0 * t).sin(),
                 ..zero()
             };
             a.advance(h, &next).unwrap();
-            let d1 = Inputs::from_array(std::array::from_fn(|j| (next.to_array()[j] - prev.to_array()[j]) / h));
+            let d1 = RingInputs::from_fn(|j| (next.get(j) - prev.get(j)) / h);
             b.advance_along(h, &InputPath { value: prev, d1, d2: zero() }).unwrap();
             prev = next;
         }
@@ -692,7 +614,8 @@ fn advancing_along_a_line_is_advancing_to_its_end() {
         // The reported rates (the line's slope) and with them the outputs, which include the
         // sidewall dampers driven by the wheel centre's rate: equal to round-off (measured 0 and
         // 3.8e-16, 6.9e-15 of their sizes; bounds 1e-14 and 5e-14).
-        let (ra, rb) = (sa.rates.to_array(), sb.rates.to_array());
+        let signals = |x: &RingInputs| (0..RingInputs::NAMES.len()).map(|k| x.get(k)).collect::<Vec<f64>>();
+        let (ra, rb) = (signals(&sa.rates), signals(&sb.rates));
         let rate_scale = ra.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         assert!(rate_scale > 0.0 && max_difference(&ra, &rb) <= 1e-14 * rate_scale, "rates {ra:?} vs {rb:?}");
         let (oa, ob) = (a.outputs(), b.outputs());
@@ -701,26 +624,6 @@ fn advancing_along_a_line_is_advancing_to_its_end() {
         assert!(damper > 1e-4 * oa.hub_fz.abs(), "the rate must matter: {damper} N");
         assert!((oa.hub_fz - ob.hub_fz).abs() <= 5e-14 * oa.hub_fz.abs(), "{} vs {}", oa.hub_fz, ob.hub_fz);
     }
-}
-
-/// The quarter car driven by a force: a jump of hubFz by dF changes the wheel's acceleration by
-/// dF / mu and nothing else.
-#[test]
-fn a_force_jump_on_the_quarter_car_is_an_acceleration_jump() {
-    let p = QuarterCarParams::default();
-    let sys = Arc::new(QuarterCar::new(p).unwrap());
-    let rest = Inputs { hub_force_z: p.static_hub_force(), ..zero() };
-    let mut it = Integrator::new(sys, Method::default(), 1e-4, rest, 0.0).unwrap();
-    for k in 0..100 {
-        it.advance(1e-4, &Inputs { hub_force_z: rest.hub_force_z + 50.0 * (k as f64 * 0.1).sin(), ..zero() }).unwrap();
-    }
-    let before = it.state().clone();
-    let df = 10.0;
-    it.set_inputs(&Inputs { hub_force_z: before.inputs.hub_force_z + df, ..zero() }).unwrap();
-    let st = it.state();
-    assert_eq!((st.u.clone(), st.v.clone(), st.a[0]), (before.u.clone(), before.v.clone(), before.a[0]));
-    // One division and one addition (measured exact): a few ulp.
-    assert!((st.a[1] - before.a[1] - df / p.mu).abs() <= 1e-15 * (df / p.mu));
 }
 
 /// A master clock that computes each step as (k + 1) H - k H (fmpy's simulate_fmu) passes H
@@ -736,7 +639,7 @@ fn a_jittering_master_clock_changes_nothing() {
     let mut jittered = exact.clone();
     let mut longest = 0.0f64;
     for k in 0..40_000u64 {
-        let v = Inputs { base_fz: (w * k as f64 * h).cos(), ..zero() };
+        let v = RingInputs { base_fz: (w * k as f64 * h).cos(), ..zero() };
         exact.advance_along(h, &InputPath::hold(v)).unwrap();
         let hk = (k + 1) as f64 * h - k as f64 * h;
         longest = longest.max(hk / h - 1.0);
@@ -744,7 +647,8 @@ fn a_jittering_master_clock_changes_nothing() {
     }
     assert!(longest > 1e-12, "the clock did not jitter above H ({longest:e})");
     // A parabola's slope at the end is reported as the rate.
-    let path = InputPath { value: zero(), d1: Inputs { hub_z: 2e-3, ..zero() }, d2: Inputs { hub_z: -4.0, ..zero() } };
+    let path =
+        InputPath { value: zero(), d1: RingInputs { hub_z: 2e-3, ..zero() }, d2: RingInputs { hub_z: -4.0, ..zero() } };
     let mut p = exact.clone();
     p.advance_along(h, &path).unwrap();
     assert_eq!(p.state().rates.hub_z, 2e-3 - 4.0 * h);
@@ -755,28 +659,10 @@ fn a_jittering_master_clock_changes_nothing() {
             && p.set_motion(&vec![0.0; n + 1], &vec![0.0; n]).is_err()
     );
     // A held path is its value, flat.
-    let probe = Inputs { base_fz: 1.5, hub_z: -2e-3, ..zero() };
+    let probe = RingInputs { base_fz: 1.5, hub_z: -2e-3, ..zero() };
     assert_eq!((InputPath::hold(probe).at(0.7 * h), InputPath::hold(probe).rate(0.7 * h)), (probe, zero()));
     assert_eq!(exact.state().u, jittered.state().u);
     assert_eq!(jittered.factorisations(), 1);
-}
-
-/// The sub-step limit at its boundary: a request of exactly MAX_SUBSTEPS internal steps runs,
-/// one more is refused with the reason, and the refused request leaves the state as it was.
-#[test]
-fn the_sub_step_limit_holds_at_its_boundary() {
-    let p = QuarterCarParams::default();
-    let sys = Arc::new(QuarterCar::new(p).unwrap());
-    let max_step = 1e-6;
-    let rest = Inputs { hub_force_z: p.static_hub_force() + 10.0, ..zero() };
-    let mut it = Integrator::new(sys, Method::default(), max_step, rest, 0.0).unwrap();
-    it.advance(MAX_SUBSTEPS * max_step, &rest).unwrap();
-    // The time is kept to the ulp (measured exactly 1).
-    assert!((it.time() - 1.0).abs() <= 2.0 * f64::EPSILON);
-    let before = it.state().clone();
-    let e = it.advance((MAX_SUBSTEPS + 1.0) * max_step, &rest).unwrap_err().to_string();
-    assert!(e.contains("1.000001e6 sub-steps") && e.contains("more than the 1e6 allowed"), "{e}");
-    assert_eq!(it.state(), &before);
 }
 
 /// The sparse-LU fallback of `LinearRing::factorise` (issue 13). The block LU eliminates node

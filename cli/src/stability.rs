@@ -88,7 +88,7 @@ pub fn sweep(
 const GROWS: &str = "a vibration about it grows, so the tyre does not stay in it";
 
 /// The warnings about `checks` (one state, or the states of a speed sweep; `what` names the
-/// sweep, e.g. " of the loaded ring (load 2452.5 N)", or is empty): none when all are stable;
+/// sweep, e.g. " of the loaded ring (load F N)", or is empty): none when all are stable;
 /// a sweep gives one line naming the unstable speeds, not one per speed.
 pub fn static_warnings(checks: &[Stability], what: &str) -> Vec<String> {
     let mut out = Vec::new();

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use ringtire::analysis::split_estimate_hz;
-use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme};
+use ringtire::{Base, Damping, NewtonOptions, Ring, RingParams, Scheme, spec};
 
 fn ringtire(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ringtire")).args(args).output().expect("run ringtire")
@@ -69,6 +69,13 @@ fn col(header: &[String], name: &str) -> usize {
 
 fn paper() -> RingParams {
     RingParams::paper_load_case()
+}
+
+/// The frequency responses' default damping: the FMU's Rayleigh damping (alphaM = 10 1/s,
+/// betaK = 2e-5 s), no loss factor.
+fn fmu_damping() -> Damping {
+    assert_eq!((spec::ALPHA_M.default, spec::BETA_K.default), (10.0, 2e-5));
+    Damping { loss_factor: 0.0, alpha_m: spec::ALPHA_M.default, beta_k: spec::BETA_K.default }
 }
 
 #[test]
@@ -136,7 +143,7 @@ fn frf_plot_equals_the_matrices_frf_at_each_speed() {
     let freqs: Vec<f64> = (0..=400).map(f64::from).collect();
     for (k, omega) in [0.0, 50.0, 100.0].into_iter().enumerate() {
         let ring = Ring::new(RingParams { Omega: omega, ..paper() }, Scheme::Staggered).unwrap();
-        let pts = ring.linearise(&ring.stationary(&NewtonOptions::default()).unwrap()).frf(&freqs, &Damping::default());
+        let pts = ring.linearise(&ring.stationary(&NewtonOptions::default()).unwrap()).frf(&freqs, &fmu_damping());
         for (row, p) in r[401 * k..401 * (k + 1)].iter().zip(pts.unwrap()) {
             assert_eq!((row[o], row[fq]), (omega, p.frequency_hz));
             assert_eq!((row[zr], row[zi]), (p.zz().re, p.zz().im));
@@ -205,7 +212,7 @@ fn campbell_points_are_the_modes_and_show_the_rotational_splitting() {
     let out = ringtire(&[
         "campbell",
         "--json",
-        "--speeds",
+        "--speed-count",
         "2",
         "--speed-max",
         "10",
@@ -235,7 +242,7 @@ fn frf_map_covers_the_grid_and_equals_the_frf_at_each_speed() {
     let (o, fq, zr, zi, zdb) =
         (col(&h, "omega_rad_s"), col(&h, "frequency_hz"), col(&h, "zz_re"), col(&h, "zz_im"), col(&h, "zz_db"));
     let freqs: Vec<f64> = (0..=400).map(f64::from).collect();
-    let d = Damping { loss_factor: 0.02, ..Default::default() };
+    let d = fmu_damping();
     for k in [0usize, 13, 40] {
         let omega = 5.0 * k as f64;
         let ring = Ring::new(RingParams { Omega: omega, ..paper() }, Scheme::Staggered).unwrap();
@@ -268,8 +275,12 @@ fn bad_plot_arguments_give_one_line_and_a_non_zero_exit() {
     assert!(e.contains("--speed-min") && e.contains("-10"), "{e}");
     let e = one_line_error(&["frf-map", "--speed-min", "50", "--speed-max", "10"]);
     assert!(e.contains("--speed-max") && e.contains("--speed-min"), "{e}");
-    let e = one_line_error(&["campbell", "--speeds", "1"]);
-    assert!(e.contains("--speeds"), "{e}");
+    let e = one_line_error(&["campbell", "--speed-count", "1"]);
+    assert!(e.contains("--speed-count"), "{e}");
+    let e = one_line_error(&["campbell", "--speeds", "50,10"]);
+    assert!(e.contains("--speeds") && e.contains("increasing"), "{e}");
+    let e = one_line_error(&["frf-map", "--speeds", "0,50", "--speed-max", "100"]);
+    assert!(e.contains("--speeds") && e.contains("--speed-max"), "a list or a grid: {e}");
     let e = one_line_error(&["frf-map", "--df", "0"]);
     assert!(e.contains("--df"), "{e}");
     let e = one_line_error(&["frf", "--plot", "--df", "0"]);

@@ -128,7 +128,7 @@ fn a_speed_sweep_warns_once_naming_the_unstable_speeds() {
         "1950",
         "--speed-max",
         "2000",
-        "--speeds",
+        "--speed-count",
         "3",
         "--f-max",
         "10",

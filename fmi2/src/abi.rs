@@ -1,9 +1,12 @@
-//! The C boundary, called by the functions that [`crate::export_fmi2!`] emits. The only module
-//! with `unsafe`: it turns the importer's pointers into references, slices and strings, and
-//! catches every panic so that nothing unwinds into C. All policy lives in safe code.
+//! The C boundary, and the only module with `unsafe`. [`crate::export_fmi2!`] emits every
+//! `fmi2*` symbol from the one table in that macro: each row is an FMI function's C signature
+//! and its call into the safe layer (`Instance`), with the pointers turned into slices, options
+//! and strings by the helpers here. The instance lookup, the panic guard (nothing unwinds into
+//! C) and the logging of a caught panic are done once, in [`with`]. All policy lives in safe
+//! code.
 //!
-//! Every function here has the contract of the FMI 2.0 function of the same name: `c` is NULL
-//! or a pointer returned by [`instantiate`] for the same model and not yet freed; array
+//! Every exported function has the contract of the FMI 2.0 function of the same name: `c` is
+//! NULL or a pointer returned by `fmi2Instantiate` for the same model and not yet freed; array
 //! arguments are NULL or point to at least the given number of valid elements; strings are NULL
 //! or NUL-terminated. NULL arrays with a non-zero count and NULL output pointers are answered
 //! with fmi2Error, as are misaligned arrays.
@@ -21,6 +24,182 @@ use crate::model::Model;
 use crate::store::to_cstring_lossy;
 use crate::types::*;
 
+/// Emits every `fmi2*` symbol of the FMI 2.0 common and Co-Simulation C API for a
+/// [`Model`](crate::Model). Invoke it exactly once, at the top level of a `cdylib` crate:
+///
+/// ```ignore
+/// fmi2_cs::export_fmi2!(MyModel);
+/// ```
+///
+/// The layer itself defines no `#[no_mangle]` symbol, so several FMU crates can depend on it.
+/// Each row of the table below is one FMI function: its C arguments after the instance `c`,
+/// the [`Func`](crate::Func) whose state mask applies, and the call into the safe layer.
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        #[doc(hidden)]
+        type __Fmi2ExportedModel = $model;
+        pub use __fmi2_exports::*;
+
+        /// The `fmi2*` symbols (re-exported at the crate root).
+        #[doc(hidden)]
+        mod __fmi2_exports {
+            use super::__Fmi2ExportedModel as ExportedModel;
+            use $crate::Func;
+            use $crate::abi::*;
+            use $crate::types::*;
+
+            /// FMI 2.0 `fmi2GetTypesPlatform`: `"default"`.
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const ::core::ffi::c_char {
+                TYPES_PLATFORM.as_ptr()
+            }
+
+            /// FMI 2.0 `fmi2GetVersion`: `"2.0"`.
+            #[unsafe(no_mangle)]
+            pub extern "C" fn fmi2GetVersion() -> *const ::core::ffi::c_char {
+                FMI_VERSION.as_ptr()
+            }
+
+            /// FMI 2.0 `fmi2Instantiate`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract for the arguments.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                instance_name: fmi2String,
+                fmu_type: fmi2Type,
+                fmu_guid: fmi2String,
+                fmu_resource_location: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                _visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component {
+                let (name, guid, resources) = (instance_name, fmu_guid, fmu_resource_location);
+                // SAFETY: the importer upholds the FMI 2.0 contract (see `instantiate`).
+                unsafe { instantiate::<ExportedModel>(name, fmu_type, guid, resources, functions, logging_on) }
+            }
+
+            /// FMI 2.0 `fmi2FreeInstance`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract for the arguments; `c` is not used again.
+            #[unsafe(no_mangle)]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                // SAFETY: the importer upholds the FMI 2.0 contract (see `free_instance`).
+                unsafe { free_instance::<ExportedModel>(c) }
+            }
+
+            $crate::__fmi2_functions! {
+                fmi2SetDebugLogging(on: fmi2Boolean, n: usize, categories: *const fmi2String) => SetDebugLogging
+                    |i| i.set_debug_logging(on != fmi2False, c_strings(categories, n).as_deref());
+                fmi2SetupExperiment(
+                    tolerance_defined: fmi2Boolean,
+                    tolerance: fmi2Real,
+                    start_time: fmi2Real,
+                    stop_time_defined: fmi2Boolean,
+                    stop_time: fmi2Real
+                ) => SetupExperiment |i| i.setup_experiment(
+                    (tolerance_defined != fmi2False).then_some(tolerance),
+                    start_time,
+                    (stop_time_defined != fmi2False).then_some(stop_time),
+                );
+                fmi2EnterInitializationMode() => EnterInitializationMode |i| i.enter_initialization_mode();
+                fmi2ExitInitializationMode() => ExitInitializationMode |i| i.exit_initialization_mode();
+                fmi2Terminate() => Terminate |i| i.terminate();
+                fmi2Reset() => Reset |i| i.reset();
+                fmi2GetReal(vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) => GetReal
+                    |i| i.get_real(slice(vr, n), out_array(value, n));
+                fmi2GetInteger(vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) => GetInteger
+                    |i| i.get_integer(slice(vr, n), out_array(value, n));
+                fmi2GetBoolean(vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) => GetBoolean
+                    |i| i.get_boolean(slice(vr, n), out_array(value, n));
+                fmi2GetString(vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) => GetString
+                    |i| i.get_string(slice(vr, n), out_array(value, n));
+                fmi2SetReal(vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) => SetReal
+                    |i| i.set_real(slice(vr, n), slice(value, n));
+                fmi2SetInteger(vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) => SetInteger
+                    |i| i.set_integer(slice(vr, n), slice(value, n));
+                fmi2SetBoolean(vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) => SetBoolean
+                    |i| i.set_boolean(slice(vr, n), slice(value, n));
+                fmi2SetString(vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) => SetString
+                    |i| i.set_string(slice(vr, n), c_strings(value, n).as_deref());
+                fmi2GetFMUstate(state: *mut fmi2FMUstate) => GetFMUstate |i| i.get_fmu_state(inout(state));
+                // The handle is only compared with the instance's own states, never dereferenced.
+                fmi2SetFMUstate(state: fmi2FMUstate) => SetFMUstate |i| i.set_fmu_state(state);
+                fmi2FreeFMUstate(state: *mut fmi2FMUstate) => FreeFMUstate |i| i.free_fmu_state(inout(state));
+                fmi2SerializedFMUstateSize(state: fmi2FMUstate, size: *mut usize) => SerializedFMUstateSize
+                    |i| i.serialized_fmu_state_size(state, out(size));
+                // fmi2Byte is c_char: the same size and alignment as u8.
+                fmi2SerializeFMUstate(state: fmi2FMUstate, buffer: *mut fmi2Byte, size: usize) => SerializeFMUstate
+                    |i| i.serialize_fmu_state(state, out_array(buffer.cast::<u8>(), size));
+                fmi2DeSerializeFMUstate(buffer: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate)
+                    => DeSerializeFMUstate |i| i.deserialize_fmu_state(slice(buffer.cast::<u8>(), size), inout(state));
+                fmi2GetDirectionalDerivative(
+                    unknowns: *const fmi2ValueReference,
+                    n_unknown: usize,
+                    knowns: *const fmi2ValueReference,
+                    n_known: usize,
+                    dv_known: *const fmi2Real,
+                    dv_unknown: *mut fmi2Real
+                ) => GetDirectionalDerivative |i| i.get_directional_derivative(
+                    slice(unknowns, n_unknown),
+                    slice(knowns, n_known),
+                    slice(dv_known, n_known),
+                    out_array(dv_unknown, n_unknown),
+                );
+                fmi2SetRealInputDerivatives(
+                    vr: *const fmi2ValueReference,
+                    n: usize,
+                    order: *const fmi2Integer,
+                    value: *const fmi2Real
+                ) => SetRealInputDerivatives
+                    |i| i.set_real_input_derivatives(slice(vr, n), slice(order, n), slice(value, n));
+                fmi2GetRealOutputDerivatives(
+                    vr: *const fmi2ValueReference,
+                    n: usize,
+                    order: *const fmi2Integer,
+                    value: *mut fmi2Real
+                ) => GetRealOutputDerivatives
+                    |i| i.get_real_output_derivatives(slice(vr, n), slice(order, n), out_array(value, n));
+                fmi2DoStep(t: fmi2Real, h: fmi2Real, _no_set_prior_state: fmi2Boolean) => DoStep |i| i.do_step(t, h);
+                fmi2CancelStep() => CancelStep |i| i.cancel_step();
+                fmi2GetStatus(kind: fmi2StatusKind, value: *mut fmi2Status) => GetStatus
+                    |i| i.get_status(kind, out(value));
+                fmi2GetRealStatus(kind: fmi2StatusKind, value: *mut fmi2Real) => GetRealStatus
+                    |i| i.get_real_status(kind, out(value));
+                fmi2GetIntegerStatus(kind: fmi2StatusKind, value: *mut fmi2Integer) => GetIntegerStatus
+                    |i| i.get_integer_status(kind, out(value));
+                fmi2GetBooleanStatus(kind: fmi2StatusKind, value: *mut fmi2Boolean) => GetBooleanStatus
+                    |i| i.get_boolean_status(kind, out(value));
+                fmi2GetStringStatus(kind: fmi2StatusKind, value: *mut fmi2String) => GetStringStatus
+                    |i| i.get_string_status(kind, out(value));
+            }
+        }
+    };
+}
+
+/// The rows of [`export_fmi2!`]: one `extern "C"` function per row, taking the instance `c`
+/// and the listed arguments, answering fmi2Error for an invalid `c` and fmi2Fatal for a panic.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_functions {
+    ($($name:ident($($arg:ident: $ty:ty),* $(,)?) => $func:ident |$i:ident| $call:expr;)*) => {$(
+        #[doc = concat!("FMI 2.0 `", stringify!($name), "`.\n\n# Safety\nThe FMI 2.0 contract for the arguments.")]
+        #[unsafe(no_mangle)]
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+            // SAFETY: the importer upholds the FMI 2.0 contract of this function (see the
+            // module documentation of `fmi2_cs::abi`): `c` is NULL or a live instance of the model,
+            // each array is NULL or holds the count passed with it (read-only for inputs,
+            // writable for outputs, unaliased during the call), each string is NULL or
+            // NUL-terminated, each single output is NULL or writable. Those are the contracts of
+            // `with`, `slice`, `out_array`, `out`, `inout` and `c_strings`.
+            unsafe { with::<ExportedModel>(c, Func::$func, |$i| $call) }
+        }
+    )*};
+}
+
 /// What `fmi2Component` points to.
 #[repr(C)]
 struct Handle<M: Model> {
@@ -31,9 +210,6 @@ struct Handle<M: Model> {
 }
 
 const MAGIC: u64 = u64::from_le_bytes(*b"fmi2csIN");
-
-/// Compile-time check used by [`crate::export_fmi2!`].
-pub const fn assert_model<M: Model>() {}
 
 /// The instance behind `c`, or `None` for NULL or a pointer that is not an instance.
 ///
@@ -60,31 +236,6 @@ fn fits<T>(n: usize) -> bool {
     n <= isize::MAX as usize / std::mem::size_of::<T>().max(1)
 }
 
-/// A write-only output array: the importer may pass uninitialized memory, so it is seen as
-/// `MaybeUninit` and only ever written with initialized values.
-pub(crate) struct Out<'a, T>(&'a mut [MaybeUninit<T>]);
-
-impl<T> Out<'_, T> {
-    /// Number of elements.
-    pub(crate) fn len(&self) -> usize {
-        self.0.len()
-    }
-
-    /// Writes element `i` (panics if out of bounds).
-    pub(crate) fn set(&mut self, i: usize, value: T) {
-        self.0[i].write(value);
-    }
-}
-
-impl<T: Copy> Out<'_, T> {
-    /// Writes `values` to the first `values.len()` elements.
-    pub(crate) fn copy_from(&mut self, values: &[T]) {
-        for (o, v) in self.0.iter_mut().zip(values) {
-            o.write(*v);
-        }
-    }
-}
-
 impl<'a, T> From<&'a mut [T]> for Out<'a, T> {
     fn from(s: &'a mut [T]) -> Self {
         // SAFETY: `MaybeUninit<T>` has the size, alignment and layout of `T`, so the cast keeps
@@ -106,7 +257,7 @@ impl<'a, T> From<&'a mut T> for Out<'a, T> {
 /// # Safety
 /// If `n > 0` and `p` is non-NULL and aligned, `p` points to `n` initialized `T` that are not
 /// written during `'a`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         return Some(&[]);
     }
@@ -124,7 +275,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
 /// # Safety
 /// If `n > 0` and `p` is non-NULL and aligned, `p` points to `n` writable `T` (initialized or
 /// not) not otherwise accessed during `'a`.
-unsafe fn out_array<'a, T>(p: *mut T, n: usize) -> Option<Out<'a, T>> {
+pub unsafe fn out_array<'a, T>(p: *mut T, n: usize) -> Option<Out<'a, T>> {
     if n == 0 {
         return Some(Out(&mut []));
     }
@@ -140,7 +291,7 @@ unsafe fn out_array<'a, T>(p: *mut T, n: usize) -> Option<Out<'a, T>> {
 ///
 /// # Safety
 /// If non-NULL and aligned, `p` points to a writable `T` not otherwise accessed during `'a`.
-unsafe fn out<'a, T>(p: *mut T) -> Option<Out<'a, T>> {
+pub unsafe fn out<'a, T>(p: *mut T) -> Option<Out<'a, T>> {
     // SAFETY: forwarded contract, for one element.
     unsafe { out_array(p, 1) }
 }
@@ -150,7 +301,7 @@ unsafe fn out<'a, T>(p: *mut T) -> Option<Out<'a, T>> {
 /// # Safety
 /// If non-NULL and aligned, `p` points to an initialized, writable `T` not otherwise accessed
 /// during `'a`.
-unsafe fn inout<'a, T>(p: *mut T) -> Option<&'a mut T> {
+pub unsafe fn inout<'a, T>(p: *mut T) -> Option<&'a mut T> {
     if p.is_null() || !p.is_aligned() {
         return None;
     }
@@ -174,7 +325,7 @@ unsafe fn c_string(p: *const c_char) -> Option<String> {
 ///
 /// # Safety
 /// As [`slice`] for the array, and each element as [`c_string`].
-unsafe fn c_strings(p: *const fmi2String, n: usize) -> Option<Vec<Option<String>>> {
+pub unsafe fn c_strings(p: *const fmi2String, n: usize) -> Option<Vec<Option<String>>> {
     // SAFETY: forwarded contract.
     let ptrs = unsafe { slice(p, n) }?;
     // SAFETY: each element is NULL or a NUL-terminated string by the contract.
@@ -191,33 +342,36 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-/// Runs `body` on the instance, turning a panic into fmi2Fatal with its message in the log.
-fn guarded<M: Model>(
-    inst: &mut Instance<M>,
-    f: Func,
-    body: impl FnOnce(&mut Instance<M>) -> crate::Status,
-) -> fmi2Status {
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+/// Runs `body`; a panic becomes `Err` with its message (dropping the payload, which can itself
+/// panic, is guarded too).
+fn catch<R>(body: impl FnOnce() -> R) -> Result<R, String> {
+    catch_unwind(AssertUnwindSafe(body)).map_err(|payload| {
+        let msg = panic_message(&*payload);
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(payload)));
+        msg
+    })
+}
+
+/// Runs `body` on the instance; a panic becomes fmi2Fatal, with its message in the log and the
+/// instance in the Fatal state.
+fn guarded<M: Model>(inst: &mut Instance<M>, f: Func, body: impl FnOnce(&mut Instance<M>) -> Status) -> fmi2Status {
+    match catch(|| body(&mut *inst)) {
         Ok(s) => s.raw(),
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.on_panic(f, &msg)));
-            // Dropping a panic payload can itself panic; never let that escape.
-            let _ = catch_unwind(AssertUnwindSafe(move || drop(payload)));
+        Err(msg) => {
+            let _ = catch(|| inst.on_panic(f, &msg));
             fmi2Fatal
         }
     }
 }
 
-/// Looks up the instance and runs `body` guarded; fmi2Error for an invalid `c`.
+/// The one entry of every function that takes an instance: looks up `c` (fmi2Error if it is
+/// not an instance) and runs `body` on it, [guarded](guarded).
 ///
 /// # Safety
-/// As [`instance`].
-unsafe fn with<M: Model>(
-    c: fmi2Component,
-    f: Func,
-    body: impl FnOnce(&mut Instance<M>) -> crate::Status,
-) -> fmi2Status {
+/// `c` is NULL or a pointer returned by `fmi2Instantiate` for `M` that was not freed, and no
+/// other call on that instance runs concurrently. `body` may call the pointer helpers of this
+/// module; their contracts are the caller's.
+pub unsafe fn with<M: Model>(c: fmi2Component, f: Func, body: impl FnOnce(&mut Instance<M>) -> Status) -> fmi2Status {
     // SAFETY: forwarded contract.
     match unsafe { instance::<M>(c) } {
         Some(inst) => guarded(inst, f, body),
@@ -241,17 +395,7 @@ fn c_sink(logger: LoggerFn, env: fmi2ComponentEnvironment, instance_name: &str) 
     })
 }
 
-/// `fmi2GetTypesPlatform`.
-pub fn get_types_platform() -> *const c_char {
-    TYPES_PLATFORM.as_ptr()
-}
-
-/// `fmi2GetVersion`.
-pub fn get_version() -> *const c_char {
-    FMI_VERSION.as_ptr()
-}
-
-/// `fmi2Instantiate`.
+/// `fmi2Instantiate` (the `visible` argument is ignored: there is no user interface).
 ///
 /// # Safety
 /// See the module documentation; `functions` is NULL or points to an `fmi2CallbackFunctions`
@@ -262,7 +406,6 @@ pub unsafe fn instantiate<M: Model>(
     guid: fmi2String,
     resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
-    _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     if functions.is_null() {
@@ -274,33 +417,23 @@ pub unsafe fn instantiate<M: Model>(
     // SAFETY: the three strings are NULL or NUL-terminated by the contract.
     let (name, guid, resource_location) =
         unsafe { (c_string(instance_name), c_string(guid), c_string(resource_location)) };
-    let env = cb.componentEnvironment;
-    let logger = cb.logger;
+    let (env, logger) = (cb.componentEnvironment, cb.logger);
     let log_name = name.clone().unwrap_or_default();
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    let result = catch(|| {
         let sink = logger.map(|l| c_sink(l, env, &log_name));
         let args = InstantiateArgs { name, fmu_type, guid, resource_location, logging_on: logging_on != fmi2False };
         Instance::<M>::instantiate(args, sink)
-            .map(|inst| Box::into_raw(Box::new(Handle { magic: MAGIC, inst })).cast::<c_void>())
-    }));
-    match result {
-        Ok(Some(c)) => c,
-        Ok(None) => ptr::null_mut(),
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                if let Some(l) = logger {
-                    c_sink(l, env, &log_name)(
-                        crate::Status::Fatal,
-                        "logStatusFatal",
-                        &format!("fmi2Instantiate: the model panicked: {msg}"),
-                    );
-                }
-            }));
-            let _ = catch_unwind(AssertUnwindSafe(move || drop(payload)));
-            ptr::null_mut()
-        }
-    }
+            .map_or(ptr::null_mut(), |inst| Box::into_raw(Box::new(Handle { magic: MAGIC, inst })).cast::<c_void>())
+    });
+    result.unwrap_or_else(|msg| {
+        let _ = catch(|| {
+            if let Some(l) = logger {
+                let text = format!("fmi2Instantiate: the model panicked: {msg}");
+                c_sink(l, env, &log_name)(Status::Fatal, "logStatusFatal", &text);
+            }
+        });
+        ptr::null_mut()
+    })
 }
 
 /// `fmi2FreeInstance`.
@@ -317,434 +450,5 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     // reference `inst` is no longer used, and the importer does not use `c` after this call.
     let mut handle = unsafe { Box::from_raw(c.cast::<Handle<M>>()) };
     handle.magic = 0;
-    let _ = catch_unwind(AssertUnwindSafe(move || drop(handle)));
-}
-
-/// `fmi2SetDebugLogging`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_debug_logging<M: Model>(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: `categories` is NULL or an array of `n` strings by the contract.
-    let cats = unsafe { c_strings(categories, n) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetDebugLogging, |i| i.set_debug_logging(logging_on != fmi2False, cats.as_deref())) }
-}
-
-/// `fmi2SetupExperiment`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn setup_experiment<M: Model>(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    let tol = (tolerance_defined != fmi2False).then_some(tolerance);
-    let stop = (stop_time_defined != fmi2False).then_some(stop_time);
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetupExperiment, |i| i.setup_experiment(tol, start_time, stop)) }
-}
-
-/// `fmi2EnterInitializationMode`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::EnterInitializationMode, |i| i.enter_initialization_mode()) }
-}
-
-/// `fmi2ExitInitializationMode`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::ExitInitializationMode, |i| i.exit_initialization_mode()) }
-}
-
-/// `fmi2Terminate`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::Terminate, |i| i.terminate()) }
-}
-
-/// `fmi2Reset`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::Reset, |i| i.reset()) }
-}
-
-/// `fmi2GetReal`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), out_array(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetReal, |i| i.get_real(vr, value)) }
-}
-
-/// `fmi2GetInteger`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), out_array(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetInteger, |i| i.get_integer(vr, value)) }
-}
-
-/// `fmi2GetBoolean`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), out_array(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetBoolean, |i| i.get_boolean(vr, value)) }
-}
-
-/// `fmi2GetString`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), out_array(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetString, |i| i.get_string(vr, value)) }
-}
-
-/// `fmi2SetReal`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetReal, |i| i.set_real(vr, value)) }
-}
-
-/// `fmi2SetInteger`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetInteger, |i| i.set_integer(vr, value)) }
-}
-
-/// `fmi2SetBoolean`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: `vr` and `value` are NULL or arrays of `nvr` elements by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), slice(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetBoolean, |i| i.set_boolean(vr, value)) }
-}
-
-/// `fmi2SetString`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: `vr` is NULL or an array of `nvr` references, `value` NULL or an array of `nvr`
-    // strings, each NULL or NUL-terminated, by the contract.
-    let (vr, value) = unsafe { (slice(vr, nvr), c_strings(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetString, |i| i.set_string(vr, value.as_deref())) }
-}
-
-/// `fmi2GetFMUstate`.
-///
-/// # Safety
-/// See the module documentation; `state` is NULL or points to an `fmi2FMUstate` that is NULL
-/// or a state of this instance.
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: `state` is NULL or a valid pointer to an initialized fmi2FMUstate by the
-    // contract.
-    let state = unsafe { inout(state) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetFMUstate, |i| i.get_fmu_state(state)) }
-}
-
-/// `fmi2SetFMUstate`.
-///
-/// # Safety
-/// See the module documentation. (`state` is only compared with the instance's own states,
-/// never dereferenced.)
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetFMUstate, |i| i.set_fmu_state(state)) }
-}
-
-/// `fmi2FreeFMUstate`.
-///
-/// # Safety
-/// See the module documentation; `state` is NULL or a valid pointer to an `fmi2FMUstate`.
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: `state` is NULL or a valid pointer to an initialized fmi2FMUstate by the
-    // contract.
-    let state = unsafe { inout(state) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::FreeFMUstate, |i| i.free_fmu_state(state)) }
-}
-
-/// `fmi2SerializedFMUstateSize`.
-///
-/// # Safety
-/// See the module documentation; `size` is NULL or a valid pointer.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: `size` is NULL or a valid pointer by the contract.
-    let size = unsafe { out(size) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SerializedFMUstateSize, |i| i.serialized_fmu_state_size(state, size)) }
-}
-
-/// `fmi2SerializeFMUstate`.
-///
-/// # Safety
-/// See the module documentation; `buffer` is NULL or `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    state: fmi2FMUstate,
-    buffer: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: `buffer` is NULL or `size` writable bytes by the contract (u8 and c_char have the
-    // same size and alignment).
-    let buffer = unsafe { out_array(buffer.cast::<u8>(), size) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SerializeFMUstate, |i| i.serialize_fmu_state(state, buffer)) }
-}
-
-/// `fmi2DeSerializeFMUstate`.
-///
-/// # Safety
-/// See the module documentation; `buffer` is NULL or `size` readable bytes, `state` NULL or a
-/// valid pointer to an `fmi2FMUstate` that is NULL or a state of this instance.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    buffer: *const fmi2Byte,
-    size: usize,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: `buffer` is NULL or `size` readable bytes, `state` NULL or valid, by the contract.
-    let (buffer, state) = unsafe { (slice(buffer.cast::<u8>(), size), inout(state)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::DeSerializeFMUstate, |i| i.deserialize_fmu_state(buffer, state)) }
-}
-
-/// `fmi2GetDirectionalDerivative`.
-///
-/// # Safety
-/// See the module documentation.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn get_directional_derivative<M: Model>(
-    c: fmi2Component,
-    unknowns: *const fmi2ValueReference,
-    n_unknown: usize,
-    knowns: *const fmi2ValueReference,
-    n_known: usize,
-    dv_known: *const fmi2Real,
-    dv_unknown: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: each array is NULL or has the given number of elements by the contract.
-    let (u, k, dk, du) = unsafe {
-        (slice(unknowns, n_unknown), slice(knowns, n_known), slice(dv_known, n_known), out_array(dv_unknown, n_unknown))
-    };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetDirectionalDerivative, |i| i.get_directional_derivative(u, k, dk, du)) }
-}
-
-/// `fmi2SetRealInputDerivatives`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_real_input_derivatives<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: each array is NULL or has `nvr` elements by the contract.
-    let (vr, order, value) = unsafe { (slice(vr, nvr), slice(order, nvr), slice(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::SetRealInputDerivatives, |i| i.set_real_input_derivatives(vr, order, value)) }
-}
-
-/// `fmi2GetRealOutputDerivatives`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_real_output_derivatives<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    order: *const fmi2Integer,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: each array is NULL or has `nvr` elements by the contract.
-    let (vr, order, value) = unsafe { (slice(vr, nvr), slice(order, nvr), out_array(value, nvr)) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetRealOutputDerivatives, |i| i.get_real_output_derivatives(vr, order, value)) }
-}
-
-/// `fmi2DoStep`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn do_step<M: Model>(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::DoStep, |i| i.do_step(current_communication_point, communication_step_size)) }
-}
-
-/// `fmi2CancelStep`.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::CancelStep, |i| i.cancel_step()) }
-}
-
-/// `fmi2GetStatus`.
-///
-/// # Safety
-/// See the module documentation; `value` is NULL or a valid pointer.
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    // SAFETY: `value` is NULL or valid by the contract.
-    let value = unsafe { out(value) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetStatus, |i| i.get_status(kind, value)) }
-}
-
-/// `fmi2GetRealStatus`.
-///
-/// # Safety
-/// See the module documentation; `value` is NULL or a valid pointer.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    // SAFETY: `value` is NULL or valid by the contract.
-    let value = unsafe { out(value) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetRealStatus, |i| i.get_real_status(kind, value)) }
-}
-
-/// `fmi2GetIntegerStatus`.
-///
-/// # Safety
-/// See the module documentation; `value` is NULL or a valid pointer.
-pub unsafe fn get_integer_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: `value` is NULL or valid by the contract.
-    let value = unsafe { out(value) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetIntegerStatus, |i| i.get_integer_status(kind, value)) }
-}
-
-/// `fmi2GetBooleanStatus`.
-///
-/// # Safety
-/// See the module documentation; `value` is NULL or a valid pointer.
-pub unsafe fn get_boolean_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: `value` is NULL or valid by the contract.
-    let value = unsafe { out(value) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetBooleanStatus, |i| i.get_boolean_status(kind, value)) }
-}
-
-/// `fmi2GetStringStatus`.
-///
-/// # Safety
-/// See the module documentation; `value` is NULL or a valid pointer.
-pub unsafe fn get_string_status<M: Model>(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: `value` is NULL or valid by the contract.
-    let value = unsafe { out(value) };
-    // SAFETY: forwarded contract.
-    unsafe { with::<M>(c, Func::GetStringStatus, |i| i.get_string_status(kind, value)) }
+    let _ = catch(move || drop(handle));
 }

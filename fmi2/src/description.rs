@@ -19,6 +19,35 @@
 
 use std::fmt::{self, Write as _};
 
+/// Const builder methods that each set one field (wrapped in `Some` for an optional one).
+macro_rules! setters {
+    (@set Some $v:expr) => { Some($v) };
+    (@set $v:expr) => { $v };
+    ($($(#[$doc:meta])* $f:ident: $t:ty => $field:ident $(= $some:ident)?;)*) => {$(
+        $(#[$doc])*
+        pub const fn $f(mut self, value: $t) -> Self {
+            self.$field = setters!(@set $($some)? value);
+            self
+        }
+    )*};
+}
+
+/// Const builder methods of [`ScalarVariable`] that set an attribute of one base type's
+/// [`VarType`]; a model description that sets it on another type is a bug (a panic at compile
+/// time, since the descriptions are constants).
+macro_rules! kind_setters {
+    ($($(#[$doc:meta])* $f:ident: $t:ty => $kind:ident.$field:ident;)*) => {$(
+        $(#[$doc])*
+        pub const fn $f(mut self, value: $t) -> Self {
+            match &mut self.kind {
+                VarType::$kind { $field, .. } => *$field = Some(value),
+                _ => panic!(concat!("ScalarVariable::", stringify!($f), " is for ", stringify!($kind), " variables")),
+            }
+            self
+        }
+    )*};
+}
+
 /// `causality` of a scalar variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Causality {
@@ -254,128 +283,44 @@ impl ScalarVariable {
         Self::base(name, vr, causality, variability, VarType::String { start: None })
     }
 
-    /// Sets `description`.
-    pub const fn description(mut self, text: &'static str) -> Self {
-        self.description = Some(text);
-        self
+    setters! {
+        /// Sets `description`.
+        description: &'static str => description = Some;
+        /// Sets `initial`.
+        initial: Initial => initial = Some;
     }
 
-    /// Sets `initial`.
-    pub const fn initial(mut self, initial: Initial) -> Self {
-        self.initial = Some(initial);
-        self
+    kind_setters! {
+        /// Sets the Real `start`.
+        start: f64 => Real.start;
+        /// Sets the Real `unit`.
+        unit: &'static str => Real.unit;
+        /// Sets the Real `declaredType`.
+        declared_type: &'static str => Real.declared_type;
+        /// Sets the Real `min`.
+        min: f64 => Real.min;
+        /// Sets the Real `max`.
+        max: f64 => Real.max;
+        /// Sets the Real `nominal`.
+        nominal: f64 => Real.nominal;
+        /// Sets the Integer `start`.
+        start_integer: i32 => Integer.start;
+        /// Sets the Integer `min`.
+        min_integer: i32 => Integer.min;
+        /// Sets the Integer `max`.
+        max_integer: i32 => Integer.max;
+        /// Sets the Boolean `start`.
+        start_boolean: bool => Boolean.start;
+        /// Sets the String `start`.
+        start_string: &'static str => String.start;
     }
 
-    /// Sets the Real `start`.
-    pub const fn start(mut self, value: f64) -> Self {
-        match &mut self.kind {
-            VarType::Real { start, .. } => *start = Some(value),
-            _ => panic!("ScalarVariable::start is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Real `unit`.
-    pub const fn unit(mut self, name: &'static str) -> Self {
-        match &mut self.kind {
-            VarType::Real { unit, .. } => *unit = Some(name),
-            _ => panic!("ScalarVariable::unit is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Real `declaredType`.
-    pub const fn declared_type(mut self, name: &'static str) -> Self {
-        match &mut self.kind {
-            VarType::Real { declared_type, .. } => *declared_type = Some(name),
-            _ => panic!("ScalarVariable::declared_type is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Real `min`.
-    pub const fn min(mut self, value: f64) -> Self {
-        match &mut self.kind {
-            VarType::Real { min, .. } => *min = Some(value),
-            _ => panic!("ScalarVariable::min is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Real `max`.
-    pub const fn max(mut self, value: f64) -> Self {
-        match &mut self.kind {
-            VarType::Real { max, .. } => *max = Some(value),
-            _ => panic!("ScalarVariable::max is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Real `nominal`.
-    pub const fn nominal(mut self, value: f64) -> Self {
-        match &mut self.kind {
-            VarType::Real { nominal, .. } => *nominal = Some(value),
-            _ => panic!("ScalarVariable::nominal is for Real variables"),
-        }
-        self
-    }
-
-    /// Sets the Integer `start`.
-    pub const fn start_integer(mut self, value: i32) -> Self {
-        match &mut self.kind {
-            VarType::Integer { start, .. } => *start = Some(value),
-            _ => panic!("ScalarVariable::start_integer is for Integer variables"),
-        }
-        self
-    }
-
-    /// Sets the Integer `min`.
-    pub const fn min_integer(mut self, value: i32) -> Self {
-        match &mut self.kind {
-            VarType::Integer { min, .. } => *min = Some(value),
-            _ => panic!("ScalarVariable::min_integer is for Integer variables"),
-        }
-        self
-    }
-
-    /// Sets the Integer `max`.
-    pub const fn max_integer(mut self, value: i32) -> Self {
-        match &mut self.kind {
-            VarType::Integer { max, .. } => *max = Some(value),
-            _ => panic!("ScalarVariable::max_integer is for Integer variables"),
-        }
-        self
-    }
-
-    /// Sets the Boolean `start`.
-    pub const fn start_boolean(mut self, value: bool) -> Self {
-        match &mut self.kind {
-            VarType::Boolean { start } => *start = Some(value),
-            _ => panic!("ScalarVariable::start_boolean is for Boolean variables"),
-        }
-        self
-    }
-
-    /// Sets the String `start`.
-    pub const fn start_string(mut self, value: &'static str) -> Self {
-        match &mut self.kind {
-            VarType::String { start } => *start = Some(value),
-            _ => panic!("ScalarVariable::start_string is for String variables"),
-        }
-        self
-    }
-
-    /// Sets the `<Outputs>` dependencies (value references of inputs).
-    pub const fn depends_on(mut self, vrs: &'static [u32]) -> Self {
-        self.dependencies = Some(vrs);
-        self
-    }
-
-    /// Sets the `<InitialUnknowns>` dependencies (value references of inputs and of variables
-    /// with initial exact).
-    pub const fn initially_depends_on(mut self, vrs: &'static [u32]) -> Self {
-        self.initial_dependencies = Some(vrs);
-        self
+    setters! {
+        /// Sets the `<Outputs>` dependencies (value references of inputs).
+        depends_on: &'static [u32] => dependencies = Some;
+        /// Sets the `<InitialUnknowns>` dependencies (value references of inputs and of variables
+        /// with initial exact).
+        initially_depends_on: &'static [u32] => initial_dependencies = Some;
     }
 
     /// The effective `initial`: the given one, or the standard's default (`None` for inputs and
@@ -463,55 +408,27 @@ impl BaseUnit {
     pub const ONE: BaseUnit =
         BaseUnit { kg: 0, m: 0, s: 0, a: 0, k: 0, mol: 0, cd: 0, rad: 0, factor: 1.0, offset: 0.0 };
 
-    /// Sets the kilogram exponent.
-    pub const fn kg(mut self, e: i32) -> Self {
-        self.kg = e;
-        self
-    }
-    /// Sets the metre exponent.
-    pub const fn m(mut self, e: i32) -> Self {
-        self.m = e;
-        self
-    }
-    /// Sets the second exponent.
-    pub const fn s(mut self, e: i32) -> Self {
-        self.s = e;
-        self
-    }
-    /// Sets the ampere exponent.
-    pub const fn a(mut self, e: i32) -> Self {
-        self.a = e;
-        self
-    }
-    /// Sets the kelvin exponent.
-    pub const fn k(mut self, e: i32) -> Self {
-        self.k = e;
-        self
-    }
-    /// Sets the mole exponent.
-    pub const fn mol(mut self, e: i32) -> Self {
-        self.mol = e;
-        self
-    }
-    /// Sets the candela exponent.
-    pub const fn cd(mut self, e: i32) -> Self {
-        self.cd = e;
-        self
-    }
-    /// Sets the radian exponent.
-    pub const fn rad(mut self, e: i32) -> Self {
-        self.rad = e;
-        self
-    }
-    /// Sets the factor.
-    pub const fn factor(mut self, f: f64) -> Self {
-        self.factor = f;
-        self
-    }
-    /// Sets the offset.
-    pub const fn offset(mut self, o: f64) -> Self {
-        self.offset = o;
-        self
+    setters! {
+        /// Sets the kilogram exponent.
+        kg: i32 => kg;
+        /// Sets the metre exponent.
+        m: i32 => m;
+        /// Sets the second exponent.
+        s: i32 => s;
+        /// Sets the ampere exponent.
+        a: i32 => a;
+        /// Sets the kelvin exponent.
+        k: i32 => k;
+        /// Sets the mole exponent.
+        mol: i32 => mol;
+        /// Sets the candela exponent.
+        cd: i32 => cd;
+        /// Sets the radian exponent.
+        rad: i32 => rad;
+        /// Sets the factor.
+        factor: f64 => factor;
+        /// Sets the offset.
+        offset: f64 => offset;
     }
 
     /// The eight exponents with their XML attribute names.
@@ -574,35 +491,20 @@ impl TypeDefinition {
     pub const fn real(name: &'static str) -> Self {
         TypeDefinition { name, description: None, quantity: None, unit: None, min: None, max: None, nominal: None }
     }
-    /// Sets `description`.
-    pub const fn description(mut self, d: &'static str) -> Self {
-        self.description = Some(d);
-        self
-    }
-    /// Sets `quantity`.
-    pub const fn quantity(mut self, q: &'static str) -> Self {
-        self.quantity = Some(q);
-        self
-    }
-    /// Sets `unit`.
-    pub const fn unit(mut self, u: &'static str) -> Self {
-        self.unit = Some(u);
-        self
-    }
-    /// Sets `min`.
-    pub const fn min(mut self, v: f64) -> Self {
-        self.min = Some(v);
-        self
-    }
-    /// Sets `max`.
-    pub const fn max(mut self, v: f64) -> Self {
-        self.max = Some(v);
-        self
-    }
-    /// Sets `nominal`.
-    pub const fn nominal(mut self, v: f64) -> Self {
-        self.nominal = Some(v);
-        self
+
+    setters! {
+        /// Sets `description`.
+        description: &'static str => description = Some;
+        /// Sets `quantity`.
+        quantity: &'static str => quantity = Some;
+        /// Sets `unit`.
+        unit: &'static str => unit = Some;
+        /// Sets `min`.
+        min: f64 => min = Some;
+        /// Sets `max`.
+        max: f64 => max = Some;
+        /// Sets `nominal`.
+        nominal: f64 => nominal = Some;
     }
 }
 
@@ -786,67 +688,32 @@ impl ModelDescription {
         }
     }
 
-    /// Sets `description`.
-    pub const fn description(mut self, d: &'static str) -> Self {
-        self.description = Some(d);
-        self
+    setters! {
+        /// Sets `description`.
+        description: &'static str => description = Some;
+        /// Sets `author`.
+        author: &'static str => author = Some;
+        /// Sets `version`.
+        version: &'static str => version = Some;
+        /// Sets `copyright`.
+        copyright: &'static str => copyright = Some;
+        /// Sets `license`.
+        license: &'static str => license = Some;
+        /// Sets `generationTool`.
+        generation_tool: &'static str => generation_tool = Some;
+        /// Sets `variableNamingConvention`.
+        naming_convention: NamingConvention => naming_convention;
+        /// Sets `<UnitDefinitions>`.
+        units: &'static [UnitDefinition] => units;
+        /// Sets `<TypeDefinitions>`.
+        types: &'static [TypeDefinition] => types;
+        /// Sets the model's log categories.
+        log_categories: &'static [LogCategory] => log_categories;
+        /// Sets `<DefaultExperiment>`.
+        default_experiment: DefaultExperiment => default_experiment;
+        /// Sets the capability flags.
+        capabilities: CoSimulationCapabilities => capabilities;
     }
-    /// Sets `author`.
-    pub const fn author(mut self, a: &'static str) -> Self {
-        self.author = Some(a);
-        self
-    }
-    /// Sets `version`.
-    pub const fn version(mut self, v: &'static str) -> Self {
-        self.version = Some(v);
-        self
-    }
-    /// Sets `copyright`.
-    pub const fn copyright(mut self, c: &'static str) -> Self {
-        self.copyright = Some(c);
-        self
-    }
-    /// Sets `license`.
-    pub const fn license(mut self, l: &'static str) -> Self {
-        self.license = Some(l);
-        self
-    }
-    /// Sets `generationTool`.
-    pub const fn generation_tool(mut self, g: &'static str) -> Self {
-        self.generation_tool = Some(g);
-        self
-    }
-    /// Sets `variableNamingConvention`.
-    pub const fn naming_convention(mut self, n: NamingConvention) -> Self {
-        self.naming_convention = n;
-        self
-    }
-    /// Sets `<UnitDefinitions>`.
-    pub const fn units(mut self, u: &'static [UnitDefinition]) -> Self {
-        self.units = u;
-        self
-    }
-    /// Sets `<TypeDefinitions>`.
-    pub const fn types(mut self, t: &'static [TypeDefinition]) -> Self {
-        self.types = t;
-        self
-    }
-    /// Sets the model's log categories.
-    pub const fn log_categories(mut self, c: &'static [LogCategory]) -> Self {
-        self.log_categories = c;
-        self
-    }
-    /// Sets `<DefaultExperiment>`.
-    pub const fn default_experiment(mut self, e: DefaultExperiment) -> Self {
-        self.default_experiment = e;
-        self
-    }
-    /// Sets the capability flags.
-    pub const fn capabilities(mut self, c: CoSimulationCapabilities) -> Self {
-        self.capabilities = c;
-        self
-    }
-
     /// Every log category an instance accepts: the model's, then the layer's.
     pub fn all_log_categories(&self) -> impl Iterator<Item = &'static LogCategory> + use<> {
         self.log_categories.iter().chain(LAYER_LOG_CATEGORIES.iter())

@@ -7,14 +7,13 @@ use std::ffi::c_char;
 use std::fmt::Display;
 use std::sync::Mutex;
 
-use crate::abi::Out;
 use crate::description::{BaseType, Causality, Initial, ModelDescription, ScalarVariable, Variability};
 use crate::logging::{Context, Logger, Sink, status_category};
 use crate::model::{Model, ModelError};
 use crate::state::{self, DecodeError, FmiState, Setup, Snapshot};
 use crate::store::{NumericBackup, Store};
 use crate::types::{
-    Status, fmi2Boolean, fmi2CoSimulation, fmi2DoStepStatus, fmi2FMUstate, fmi2False, fmi2LastSuccessfulTime,
+    Out, Status, fmi2Boolean, fmi2CoSimulation, fmi2DoStepStatus, fmi2FMUstate, fmi2False, fmi2LastSuccessfulTime,
     fmi2PendingStatus, fmi2Real, fmi2Status, fmi2StatusKind, fmi2Terminated, fmi2True, fmi2Type,
 };
 
@@ -365,6 +364,11 @@ impl<M: Model> Instance<M> {
         );
     }
 
+    /// fmi2Error with `msg` unless the capability `supported` holds.
+    fn require(&mut self, f: Func, supported: bool, msg: &str) -> Result<(), Status> {
+        if supported { Ok(()) } else { Err(self.fail(f, Status::Error, msg)) }
+    }
+
     fn ok_or_warning(warned: bool) -> Status {
         if warned { Status::Warning } else { Status::Ok }
     }
@@ -391,7 +395,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`. `categories` is `None` for a NULL array, an element is `None` for
     /// a NULL string.
-    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<String>]>) -> Status {
+    pub fn set_debug_logging(&mut self, on: bool, categories: Option<&[Option<String>]>) -> Status {
         const FN: Func = Func::SetDebugLogging;
         guard!(self, FN);
         let cats = arg!(self, FN, categories, "categories[]");
@@ -416,12 +420,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetupExperiment`.
-    pub(crate) fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Status {
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start_time: f64, stop_time: Option<f64>) -> Status {
         const FN: Func = Func::SetupExperiment;
         guard!(self, FN);
         if !start_time.is_finite() {
@@ -448,7 +447,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2EnterInitializationMode`.
-    pub(crate) fn enter_initialization_mode(&mut self) -> Status {
+    pub fn enter_initialization_mode(&mut self) -> Status {
         guard!(self, Func::EnterInitializationMode);
         self.state = S::InitializationMode;
         self.dirty = true;
@@ -456,7 +455,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2ExitInitializationMode`.
-    pub(crate) fn exit_initialization_mode(&mut self) -> Status {
+    pub fn exit_initialization_mode(&mut self) -> Status {
         const FN: Func = Func::ExitInitializationMode;
         guard!(self, FN);
         let mut ctx = Context::new(&self.logger, &self.name, self.resource_location.as_deref(), self.time);
@@ -473,7 +472,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2Terminate`.
-    pub(crate) fn terminate(&mut self) -> Status {
+    pub fn terminate(&mut self) -> Status {
         guard!(self, Func::Terminate);
         self.state = S::Terminated;
         Status::Ok
@@ -481,7 +480,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Reset`: back to Instantiated with start values and a fresh model. Logging settings
     /// and FMU states survive.
-    pub(crate) fn reset(&mut self) -> Status {
+    pub fn reset(&mut self) -> Status {
         guard!(self, Func::Reset);
         self.model = M::new();
         self.store.reset_to_start_values();
@@ -496,7 +495,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2FreeInstance` (the caller drops the instance afterwards).
-    pub(crate) fn free_instance(&mut self) -> Status {
+    pub fn free_instance(&mut self) -> Status {
         guard!(self, Func::FreeInstance);
         Status::Ok
     }
@@ -545,17 +544,17 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
-    pub(crate) fn get_real(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, f64>>) -> Status {
+    pub fn get_real(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, f64>>) -> Status {
         self.get_values(Func::GetReal, BaseType::Real, vrs, out, Store::real_at)
     }
 
     /// `fmi2GetInteger`.
-    pub(crate) fn get_integer(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, i32>>) -> Status {
+    pub fn get_integer(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, i32>>) -> Status {
         self.get_values(Func::GetInteger, BaseType::Integer, vrs, out, Store::integer_at)
     }
 
     /// `fmi2GetBoolean`.
-    pub(crate) fn get_boolean(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, fmi2Boolean>>) -> Status {
+    pub fn get_boolean(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, fmi2Boolean>>) -> Status {
         self.get_values(Func::GetBoolean, BaseType::Boolean, vrs, out, |s, i| {
             if s.boolean_at(i) { fmi2True } else { fmi2False }
         })
@@ -563,7 +562,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetString`: the pointers stay valid until the value changes (a set, a step, a
     /// reset, an FMU state restored) or the instance is freed.
-    pub(crate) fn get_string(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, *const c_char>>) -> Status {
+    pub fn get_string(&mut self, vrs: Option<&[u32]>, out: Option<Out<'_, *const c_char>>) -> Status {
         self.get_values(Func::GetString, BaseType::String, vrs, out, |s, i| s.string_at(i).as_ptr())
     }
 
@@ -641,7 +640,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetReal`: NaN, infinities (the models of this layer work with finite values) and
     /// values outside `[min, max]` are refused.
-    pub(crate) fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status {
+    pub fn set_real(&mut self, vrs: Option<&[u32]>, values: Option<&[f64]>) -> Status {
         self.set_values(
             Func::SetReal,
             BaseType::Real,
@@ -680,7 +679,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetInteger`: values outside `[min, max]` are refused.
-    pub(crate) fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status {
+    pub fn set_integer(&mut self, vrs: Option<&[u32]>, values: Option<&[i32]>) -> Status {
         self.set_values(
             Func::SetInteger,
             BaseType::Integer,
@@ -705,7 +704,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetBoolean` (any non-zero value is true).
-    pub(crate) fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[fmi2Boolean]>) -> Status {
+    pub fn set_boolean(&mut self, vrs: Option<&[u32]>, values: Option<&[fmi2Boolean]>) -> Status {
         self.set_values(
             Func::SetBoolean,
             BaseType::Boolean,
@@ -717,7 +716,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetString`; an element is `None` for a NULL pointer.
-    pub(crate) fn set_string(&mut self, vrs: Option<&[u32]>, values: Option<&[Option<String>]>) -> Status {
+    pub fn set_string(&mut self, vrs: Option<&[u32]>, values: Option<&[Option<String>]>) -> Status {
         self.set_values(
             Func::SetString,
             BaseType::String,
@@ -735,7 +734,7 @@ impl<M: Model> Instance<M> {
     // Co-Simulation
 
     /// `fmi2DoStep`.
-    pub(crate) fn do_step(&mut self, tc: f64, h: f64) -> Status {
+    pub fn do_step(&mut self, tc: f64, h: f64) -> Status {
         const FN: Func = Func::DoStep;
         guard!(self, FN);
         if !(h.is_finite() && h > 0.0) {
@@ -801,7 +800,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2CancelStep`: never legal (steps are synchronous).
-    pub(crate) fn cancel_step(&mut self) -> Status {
+    pub fn cancel_step(&mut self) -> Status {
         const FN: Func = Func::CancelStep;
         if FN.allowed_in(self.state) {
             return Status::Ok;
@@ -822,7 +821,7 @@ impl<M: Model> Instance<M> {
     /// Higher orders are accepted and not used. Refused (fmi2Error, nothing changed) without
     /// `canInterpolateInputs`, for a variable that is not a continuous Real input, an order
     /// below 1 or a value that is not finite.
-    pub(crate) fn set_real_input_derivatives(
+    pub fn set_real_input_derivatives(
         &mut self,
         vrs: Option<&[u32]>,
         orders: Option<&[i32]>,
@@ -830,12 +829,12 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         const FN: Func = Func::SetRealInputDerivatives;
         guard!(self, FN);
-        if !self.desc.capabilities.can_interpolate_inputs {
-            return self.fail(
-                FN,
-                Status::Error,
-                "not supported: this FMU cannot interpolate inputs (canInterpolateInputs=\"false\")",
-            );
+        if let Err(s) = self.require(
+            FN,
+            self.desc.capabilities.can_interpolate_inputs,
+            "not supported: this FMU cannot interpolate inputs (canInterpolateInputs=\"false\")",
+        ) {
+            return s;
         }
         let vrs = arg!(self, FN, vrs, "vr[]");
         let orders = arg!(self, FN, orders, "order[]");
@@ -881,7 +880,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetRealOutputDerivatives`: time derivatives of Real outputs at the current time, up
     /// to `maxOutputDerivativeOrder`, from [`Model::output_derivative`].
-    pub(crate) fn get_real_output_derivatives(
+    pub fn get_real_output_derivatives(
         &mut self,
         vrs: Option<&[u32]>,
         orders: Option<&[i32]>,
@@ -890,12 +889,9 @@ impl<M: Model> Instance<M> {
         const FN: Func = Func::GetRealOutputDerivatives;
         guard!(self, FN);
         let max = self.desc.capabilities.max_output_derivative_order;
-        if max == 0 {
-            return self.fail(
-                FN,
-                Status::Error,
-                "not supported: this FMU does not compute output derivatives (maxOutputDerivativeOrder=\"0\")",
-            );
+        let msg = "not supported: this FMU does not compute output derivatives (maxOutputDerivativeOrder=\"0\")";
+        if let Err(s) = self.require(FN, max > 0, msg) {
+            return s;
         }
         let vrs = arg!(self, FN, vrs, "vr[]");
         let orders = arg!(self, FN, orders, "order[]");
@@ -935,7 +931,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetDirectionalDerivative`.
-    pub(crate) fn get_directional_derivative(
+    pub fn get_directional_derivative(
         &mut self,
         unknowns: Option<&[u32]>,
         knowns: Option<&[u32]>,
@@ -944,12 +940,8 @@ impl<M: Model> Instance<M> {
     ) -> Status {
         const FN: Func = Func::GetDirectionalDerivative;
         guard!(self, FN);
-        if !self.desc.capabilities.provides_directional_derivative {
-            return self.fail(
-                FN,
-                Status::Error,
-                "not supported: this FMU does not provide directional derivatives (providesDirectionalDerivative=\"false\")",
-            );
+        if let Err(s) = self.require(FN, self.desc.capabilities.provides_directional_derivative, "not supported: this FMU does not provide directional derivatives (providesDirectionalDerivative=\"false\")") {
+            return s;
         }
         let unknowns = arg!(self, FN, unknowns, "vUnknown_ref[]");
         let knowns = arg!(self, FN, knowns, "vKnown_ref[]");
@@ -995,69 +987,60 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// `fmi2GetStatus`.
-    pub(crate) fn get_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Status>>) -> Status {
-        const FN: Func = Func::GetStatus;
-        guard!(self, FN);
-        let _ = arg!(self, FN, out, "value");
-        self.status_unavailable(FN, kind)
-    }
-
-    /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime is the end of the last successful step.
-    pub(crate) fn get_real_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Real>>) -> Status {
-        const FN: Func = Func::GetRealStatus;
-        guard!(self, FN);
-        let mut out = arg!(self, FN, out, "value");
-        if kind == fmi2LastSuccessfulTime {
-            out.set(0, self.time);
-            Status::Ok
-        } else {
-            self.status_unavailable(FN, kind)
+    /// The `fmi2Get*Status` functions: `known` is the one status kind the function answers, with
+    /// its value; any other kind is unavailable.
+    fn status<V>(
+        &mut self,
+        f: Func,
+        kind: fmi2StatusKind,
+        out: Option<Out<'_, V>>,
+        known: Option<(fmi2StatusKind, V)>,
+    ) -> Status {
+        guard!(self, f);
+        let mut out = arg!(self, f, out, "value");
+        match known {
+            Some((k, value)) if k == kind => {
+                out.set(0, value);
+                Status::Ok
+            }
+            _ => self.status_unavailable(f, kind),
         }
     }
 
+    /// `fmi2GetStatus`.
+    pub fn get_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Status>>) -> Status {
+        self.status(Func::GetStatus, kind, out, None)
+    }
+
+    /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime is the end of the last successful step.
+    pub fn get_real_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Real>>) -> Status {
+        self.status(Func::GetRealStatus, kind, out, Some((fmi2LastSuccessfulTime, self.time)))
+    }
+
     /// `fmi2GetIntegerStatus`: no integer status exists.
-    pub(crate) fn get_integer_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, i32>>) -> Status {
-        const FN: Func = Func::GetIntegerStatus;
-        guard!(self, FN);
-        let _ = arg!(self, FN, out, "value");
-        self.status_unavailable(FN, kind)
+    pub fn get_integer_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, i32>>) -> Status {
+        self.status(Func::GetIntegerStatus, kind, out, None)
     }
 
     /// `fmi2GetBooleanStatus`: fmi2Terminated tells whether the model asked to end the
     /// simulation.
-    pub(crate) fn get_boolean_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Boolean>>) -> Status {
-        const FN: Func = Func::GetBooleanStatus;
-        guard!(self, FN);
-        let mut out = arg!(self, FN, out, "value");
-        if kind == fmi2Terminated {
-            out.set(0, if self.terminated { fmi2True } else { fmi2False });
-            Status::Ok
-        } else {
-            self.status_unavailable(FN, kind)
-        }
+    pub fn get_boolean_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, fmi2Boolean>>) -> Status {
+        let terminated = if self.terminated { fmi2True } else { fmi2False };
+        self.status(Func::GetBooleanStatus, kind, out, Some((fmi2Terminated, terminated)))
     }
 
     /// `fmi2GetStringStatus`: fmi2PendingStatus only exists while a step is pending.
-    pub(crate) fn get_string_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, *const c_char>>) -> Status {
-        const FN: Func = Func::GetStringStatus;
-        guard!(self, FN);
-        let _ = arg!(self, FN, out, "value");
-        self.status_unavailable(FN, kind)
+    pub fn get_string_status(&mut self, kind: fmi2StatusKind, out: Option<Out<'_, *const c_char>>) -> Status {
+        self.status(Func::GetStringStatus, kind, out, None)
     }
 
     // ---------------------------------------------------------------------------------------
     // FMU state
 
     fn check_capability(&mut self, f: Func, serialize: bool) -> Result<(), Status> {
-        let caps = &self.desc.capabilities;
-        if !caps.can_get_and_set_fmu_state {
-            return Err(self.fail(f, Status::Error, "not supported: canGetAndSetFMUstate=\"false\""));
-        }
-        if serialize && !caps.can_serialize_fmu_state {
-            return Err(self.fail(f, Status::Error, "not supported: canSerializeFMUstate=\"false\""));
-        }
-        Ok(())
+        let caps = self.desc.capabilities;
+        self.require(f, caps.can_get_and_set_fmu_state, "not supported: canGetAndSetFMUstate=\"false\"")?;
+        self.require(f, !serialize || caps.can_serialize_fmu_state, "not supported: canSerializeFMUstate=\"false\"")
     }
 
     fn snapshot(&self) -> Snapshot<M> {
@@ -1099,7 +1082,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetFMUstate`.
-    pub(crate) fn get_fmu_state(&mut self, slot: Option<&mut fmi2FMUstate>) -> Status {
+    pub fn get_fmu_state(&mut self, slot: Option<&mut fmi2FMUstate>) -> Status {
         const FN: Func = Func::GetFMUstate;
         guard!(self, FN);
         if let Err(s) = self.check_capability(FN, false) {
@@ -1112,7 +1095,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetFMUstate`: restores everything, including the FMI state the snapshot was taken
     /// in (so it also revives an instance in the Error state).
-    pub(crate) fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Status {
+    pub fn set_fmu_state(&mut self, handle: fmi2FMUstate) -> Status {
         const FN: Func = Func::SetFMUstate;
         guard!(self, FN);
         if let Err(s) = self.check_capability(FN, false) {
@@ -1137,7 +1120,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2FreeFMUstate`: frees `*slot` (NULL is a no-op) and sets it to NULL.
-    pub(crate) fn free_fmu_state(&mut self, slot: Option<&mut fmi2FMUstate>) -> Status {
+    pub fn free_fmu_state(&mut self, slot: Option<&mut fmi2FMUstate>) -> Status {
         const FN: Func = Func::FreeFMUstate;
         guard!(self, FN);
         let slot = arg!(self, FN, slot, "FMUstate");
@@ -1167,7 +1150,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SerializedFMUstateSize`.
-    pub(crate) fn serialized_fmu_state_size(&mut self, handle: fmi2FMUstate, size: Option<Out<'_, usize>>) -> Status {
+    pub fn serialized_fmu_state_size(&mut self, handle: fmi2FMUstate, size: Option<Out<'_, usize>>) -> Status {
         const FN: Func = Func::SerializedFMUstateSize;
         guard!(self, FN);
         if let Err(s) = self.check_capability(FN, true) {
@@ -1184,7 +1167,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SerializeFMUstate`: `buffer` must be exactly `fmi2SerializedFMUstateSize` long.
-    pub(crate) fn serialize_fmu_state(&mut self, handle: fmi2FMUstate, buffer: Option<Out<'_, u8>>) -> Status {
+    pub fn serialize_fmu_state(&mut self, handle: fmi2FMUstate, buffer: Option<Out<'_, u8>>) -> Status {
         const FN: Func = Func::SerializeFMUstate;
         guard!(self, FN);
         if let Err(s) = self.check_capability(FN, true) {
@@ -1208,7 +1191,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2DeSerializeFMUstate`: a new snapshot if `*slot` is NULL, else overwrites it.
-    pub(crate) fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, slot: Option<&mut fmi2FMUstate>) -> Status {
+    pub fn deserialize_fmu_state(&mut self, bytes: Option<&[u8]>, slot: Option<&mut fmi2FMUstate>) -> Status {
         const FN: Func = Func::DeSerializeFMUstate;
         guard!(self, FN);
         if let Err(s) = self.check_capability(FN, true) {

@@ -54,14 +54,15 @@
 //! argument and value checks, the set rules by causality/variability/state, logging, FMU state
 //! snapshots and their serialization, and panic containment. It knows nothing of any model.
 //!
-//! All `unsafe` code is in [`abi`], the C boundary; the rest is safe Rust.
+//! All `unsafe` code is in [`abi`], the C boundary, which also holds the table of exported
+//! functions ([`export_fmi2!`]); the rest is safe Rust.
 #![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 #[doc(hidden)]
 pub mod abi;
+pub mod codec;
 pub mod description;
-mod export;
 mod instance;
 pub mod logging;
 pub mod model;
@@ -71,6 +72,7 @@ pub mod store;
 pub mod types;
 pub mod xml;
 
+pub use codec::{StateError, StateReader, StateWriter};
 pub use description::{
     BaseType, BaseUnit, Causality, CoSimulationCapabilities, DefaultExperiment, Initial, LogCategory, ModelDescription,
     NamingConvention, ScalarVariable, TypeDefinition, UnitDefinition, ValidationError, ValidationErrors, VarType,

@@ -41,7 +41,9 @@ pub trait Model: Clone + Send + 'static {
     fn do_step(&mut self, vars: &mut Store, t: f64, h: f64, ctx: &mut Context<'_>) -> Result<(), ModelError>;
 
     /// Appends the model's own state (not the store, which the layer saves) as bytes. The layer
-    /// frames, versions and checksums it.
+    /// frames, versions and checksums it. [`crate::codec`] has the writer and reader, and the
+    /// protocol of a model whose state exists only after initialisation
+    /// ([`crate::codec::save_running`], [`crate::codec::restore_running`]).
     fn save_state(&self, out: &mut Vec<u8>);
 
     /// The inverse of [`Model::save_state`]; may rebuild caches from the parameters in `vars`

@@ -1,11 +1,12 @@
-//! FMU-state snapshots and their versioned byte format.
+//! FMU-state snapshots and their versioned byte format, written and read with the codec the
+//! models use for their own part ([`crate::codec`]).
 //!
 //! Layout (all integers little-endian):
 //!
 //! | field | bytes |
 //! | --- | --- |
 //! | magic `FMI2CSST` | 8 |
-//! | format version (2) | u32 |
+//! | format version ([`FORMAT_VERSION`]) | u32 |
 //! | total length, checksum included | u64 |
 //! | model identifier | u32 length + UTF-8 |
 //! | GUID | u32 length + UTF-8 |
@@ -19,12 +20,13 @@
 //! | Boolean values | u32 count + u8 (0/1) each |
 //! | String values | u32 count + (u32 length + UTF-8) each |
 //! | input derivatives (orders 1, 2 of each Real; NaN: not set) | 2 f64 per Real value |
-//! | model state version | u32 |
-//! | model payload | u64 length + bytes |
+//! | model state version ([`Model::STATE_VERSION`]) | u32 |
+//! | model payload ([`Model::save_state`]) | u64 length + bytes |
 //! | checksum: FNV-1a 64 of everything before it | u64 |
 
 use std::ffi::CString;
 
+use crate::codec::{StateError, StateReader, StateWriter};
 use crate::description::{ModelDescription, fnv1a_64};
 use crate::logging::Context;
 use crate::model::{Model, ModelError};
@@ -32,8 +34,11 @@ use crate::store::Store;
 
 /// The magic at the start of a serialized state.
 pub const MAGIC: [u8; 8] = *b"FMI2CSST";
-/// The format version written and accepted.
-pub const FORMAT_VERSION: u32 = 2;
+/// The format version written and accepted. It is checked first, before the model and GUID, so
+/// that a state of another build is refused by its version. 3: the models' payloads written
+/// through the shared codec ([`crate::codec`]), the dynamics' inputs per system (the framing is
+/// that of version 2).
+pub const FORMAT_VERSION: u32 = 3;
 /// Magic + version + total length.
 const HEADER_LEN: usize = 8 + 4 + 8;
 
@@ -137,60 +142,53 @@ pub(crate) enum DecodeError {
     Model(ModelError),
 }
 
-fn put_str(out: &mut Vec<u8>, s: &[u8]) {
-    out.extend_from_slice(&(s.len() as u32).to_le_bytes());
-    out.extend_from_slice(s);
-}
-
-fn put_opt(out: &mut Vec<u8>, x: Option<f64>) {
-    out.push(u8::from(x.is_some()));
-    out.extend_from_slice(&x.unwrap_or(0.0).to_bits().to_le_bytes());
-}
-
 /// Serializes a snapshot.
 pub(crate) fn encode<M: Model>(s: &Snapshot<M>, guid: &str) -> Vec<u8> {
     let desc = s.store.description();
     let mut out = Vec::with_capacity(256);
-    out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
-    out.extend_from_slice(&0u64.to_le_bytes()); // total length, patched below
-    put_str(&mut out, desc.model_identifier.as_bytes());
-    put_str(&mut out, guid.as_bytes());
-    out.push(s.state.code());
-    out.extend_from_slice(&s.time.to_bits().to_le_bytes());
-    out.extend_from_slice(&s.setup.start_time.to_bits().to_le_bytes());
-    put_opt(&mut out, s.setup.stop_time);
-    put_opt(&mut out, s.setup.tolerance);
-    put_opt(&mut out, s.fixed_step);
-    out.push(u8::from(s.dirty));
-    out.push(u8::from(s.terminated));
-    out.extend_from_slice(&s.store.parameter_revision().to_le_bytes());
+    let mut w = StateWriter::new(&mut out);
+    w.raw(&MAGIC);
+    w.u32(FORMAT_VERSION);
+    w.u64(0); // total length, patched below
+    w.bytes(desc.model_identifier.as_bytes());
+    w.bytes(guid.as_bytes());
+    w.u8(s.state.code());
+    w.f64(s.time);
+    w.f64(s.setup.start_time);
+    w.opt_f64(s.setup.stop_time);
+    w.opt_f64(s.setup.tolerance);
+    w.opt_f64(s.fixed_step);
+    w.bool(s.dirty);
+    w.bool(s.terminated);
+    w.u64(s.store.parameter_revision());
 
     let st = &s.store;
-    out.extend_from_slice(&(st.reals().len() as u32).to_le_bytes());
-    for x in st.reals() {
-        out.extend_from_slice(&x.to_bits().to_le_bytes());
+    w.u32(st.reals().len() as u32);
+    for &x in st.reals() {
+        w.f64(x);
     }
-    out.extend_from_slice(&(st.integers().len() as u32).to_le_bytes());
-    for x in st.integers() {
-        out.extend_from_slice(&x.to_le_bytes());
+    w.u32(st.integers().len() as u32);
+    for &x in st.integers() {
+        w.i32(x);
     }
-    out.extend_from_slice(&(st.booleans().len() as u32).to_le_bytes());
-    out.extend(st.booleans().iter().map(|b| u8::from(*b)));
-    out.extend_from_slice(&(st.strings().len() as u32).to_le_bytes());
+    w.u32(st.booleans().len() as u32);
+    for &x in st.booleans() {
+        w.bool(x);
+    }
+    w.u32(st.strings().len() as u32);
     for x in st.strings() {
-        put_str(&mut out, x.as_bytes());
+        w.bytes(x.as_bytes());
     }
     // The input derivatives set for the next step (NaN where none).
-    for x in st.derivatives().iter().flatten() {
-        out.extend_from_slice(&x.to_bits().to_le_bytes());
+    for &x in st.derivatives().iter().flatten() {
+        w.f64(x);
     }
 
-    out.extend_from_slice(&M::STATE_VERSION.to_le_bytes());
+    w.u32(M::STATE_VERSION);
     let mut payload = Vec::new();
     s.model.save_state(&mut payload);
-    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&payload);
+    w.u64(payload.len() as u64);
+    w.raw(&payload);
 
     let total = (out.len() + 8) as u64;
     out[12..20].copy_from_slice(&total.to_le_bytes());
@@ -199,76 +197,21 @@ pub(crate) fn encode<M: Model>(s: &Snapshot<M>, guid: &str) -> Vec<u8> {
     out
 }
 
-struct Reader<'a> {
-    b: &'a [u8],
-    pos: usize,
+impl From<StateError> for DecodeError {
+    fn from(e: StateError) -> Self {
+        DecodeError::Format(e.message().to_string())
+    }
 }
 
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], DecodeError> {
-        match self.pos.checked_add(n) {
-            Some(end) if end <= self.b.len() => {
-                let s = &self.b[self.pos..end];
-                self.pos = end;
-                Ok(s)
-            }
-            _ => Err(DecodeError::Format(format!(
-                "truncated: the data ends while reading {what} (offset {}, {} bytes needed, {} left)",
-                self.pos,
-                n,
-                self.b.len() - self.pos
-            ))),
-        }
+/// Checks a count read at the front of a store section against the model's.
+fn count(r: &mut StateReader<'_>, what: &str, expected: usize) -> Result<(), DecodeError> {
+    let n = r.u32(what)? as usize;
+    if n != expected {
+        return Err(DecodeError::Format(format!(
+            "store layout mismatch: the state has {n} {what}, this model has {expected}"
+        )));
     }
-
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], DecodeError> {
-        Ok(self.take(N, what)?.try_into().expect("take returned N bytes"))
-    }
-
-    fn u8(&mut self, what: &str) -> Result<u8, DecodeError> {
-        Ok(self.array::<1>(what)?[0])
-    }
-
-    fn flag(&mut self, what: &str) -> Result<bool, DecodeError> {
-        match self.u8(what)? {
-            0 => Ok(false),
-            1 => Ok(true),
-            x => Err(DecodeError::Format(format!("invalid {what}: {x} (0 or 1 expected)"))),
-        }
-    }
-
-    fn u32(&mut self, what: &str) -> Result<u32, DecodeError> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-
-    fn u64(&mut self, what: &str) -> Result<u64, DecodeError> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-
-    fn f64(&mut self, what: &str) -> Result<f64, DecodeError> {
-        Ok(f64::from_bits(self.u64(what)?))
-    }
-
-    fn opt_f64(&mut self, what: &str) -> Result<Option<f64>, DecodeError> {
-        let some = self.flag(what)?;
-        let x = self.f64(what)?;
-        Ok(some.then_some(x))
-    }
-
-    fn bytes(&mut self, what: &str) -> Result<&'a [u8], DecodeError> {
-        let n = self.u32(what)? as usize;
-        self.take(n, what)
-    }
-
-    fn count(&mut self, what: &str, expected: usize) -> Result<(), DecodeError> {
-        let n = self.u32(what)? as usize;
-        if n != expected {
-            return Err(DecodeError::Format(format!(
-                "store layout mismatch: the state has {n} {what}, this model has {expected}"
-            )));
-        }
-        Ok(())
-    }
+    Ok(())
 }
 
 fn format_err<T>(msg: String) -> Result<T, DecodeError> {
@@ -294,7 +237,11 @@ pub(crate) fn decode<M: Model>(
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
     if version != FORMAT_VERSION {
-        return format_err(format!("unsupported format version {version} (this FMU reads version {FORMAT_VERSION})"));
+        let by = if version < FORMAT_VERSION { "an earlier" } else { "a later" };
+        return format_err(format!(
+            "unsupported format version {version} (this FMU reads version {FORMAT_VERSION}; the state was written by \
+             {by} build of an fmi2-cs FMU and cannot be read by this one)"
+        ));
     }
     let total = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
     if total != bytes.len() as u64 {
@@ -310,7 +257,7 @@ pub(crate) fn decode<M: Model>(
         return format_err("checksum mismatch: the serialized FMU state is corrupted".into());
     }
 
-    let mut r = Reader { b: body, pos: HEADER_LEN };
+    let mut r = StateReader::at(body, HEADER_LEN);
     let id = r.bytes("the model identifier")?;
     if id != desc.model_identifier.as_bytes() {
         return format_err(format!(
@@ -338,25 +285,25 @@ pub(crate) fn decode<M: Model>(
     if !time.is_finite() || !start_time.is_finite() {
         return format_err(format!("invalid time {time} or start time {start_time} (must be finite)"));
     }
-    let dirty = r.flag("the dirty flag")?;
-    let terminated = r.flag("the terminate flag")?;
+    let dirty = r.bool("the dirty flag")?;
+    let terminated = r.bool("the terminate flag")?;
     let revision = r.u64("the parameter revision")?;
 
     let mut store = Store::new(desc);
     store.set_parameter_revision(revision);
-    r.count("Real values", store.reals().len())?;
+    count(&mut r, "Real values", store.reals().len())?;
     for x in store.reals_mut() {
         *x = r.f64("a Real value")?;
     }
-    r.count("Integer values", store.integers().len())?;
+    count(&mut r, "Integer values", store.integers().len())?;
     for x in store.integers_mut() {
-        *x = i32::from_le_bytes(r.array("an Integer value")?);
+        *x = r.i32("an Integer value")?;
     }
-    r.count("Boolean values", store.booleans().len())?;
+    count(&mut r, "Boolean values", store.booleans().len())?;
     for x in store.booleans_mut() {
-        *x = r.flag("a Boolean value")?;
+        *x = r.bool("a Boolean value")?;
     }
-    r.count("String values", store.strings().len())?;
+    count(&mut r, "String values", store.strings().len())?;
     for x in store.strings_mut() {
         let b = r.bytes("a String value")?;
         let s = std::str::from_utf8(b).map_err(|_| DecodeError::Format("a String value is not valid UTF-8".into()))?;
@@ -369,16 +316,18 @@ pub(crate) fn decode<M: Model>(
     let mv = r.u32("the model state version")?;
     if mv != M::STATE_VERSION {
         return format_err(format!(
-            "model state version mismatch: the state has version {mv}, this FMU reads version {}",
-            M::STATE_VERSION
+            "model state version mismatch: the state has version {mv}, this FMU reads version {} (the state was \
+             saved by another build of {})",
+            M::STATE_VERSION,
+            desc.model_identifier
         ));
     }
     let n = r.u64("the model payload length")?;
     let n = usize::try_from(n)
         .map_err(|_| DecodeError::Format(format!("model payload length {n} does not fit in memory")))?;
     let payload = r.take(n, "the model payload")?;
-    if r.pos != body.len() {
-        return format_err(format!("{} unexpected bytes after the model payload", body.len() - r.pos));
+    if r.remaining() != 0 {
+        return format_err(format!("{} unexpected bytes after the model payload", r.remaining()));
     }
     let model = M::restore_state(&store, payload, ctx).map_err(DecodeError::Model)?;
     Ok(Snapshot {
@@ -511,6 +460,22 @@ mod tests {
         let mut b = good.clone();
         b[8] = 1;
         assert!(format_msg(dec(&b, "{g}")).starts_with("unsupported format version 1"));
+        // A state of the previous format is refused by both versions, before the model and GUID
+        // (which another build may not share) are read.
+        let mut b = good.clone();
+        b[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
+        b[24] = b'X';
+        let m = format_msg(dec(&b, "{g}"));
+        assert_eq!(
+            m,
+            format!(
+                "unsupported format version {} (this FMU reads version {FORMAT_VERSION}; the state was written by an \
+                 earlier build of an fmi2-cs FMU and cannot be read by this one)",
+                FORMAT_VERSION - 1
+            )
+        );
+        b[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
+        assert!(format_msg(dec(&b, "{g}")).contains("written by a later build"));
 
         // Flip one bit in the middle: only the checksum can tell.
         let mut b = good.clone();

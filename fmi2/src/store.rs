@@ -109,6 +109,33 @@ pub(crate) fn to_cstring_lossy(s: &str) -> CString {
     CString::new(s.replace('\0', "\u{FFFD}")).expect("NULs were replaced")
 }
 
+/// The typed accessors of [`Store`] for a base type stored by value: get and set (which panic
+/// for a value reference the description does not have: a model bug) and `try_` get.
+macro_rules! scalar_accessors {
+    ($($base:ident $t:ty, $values:ident: $get:ident, $set:ident, $try_get:ident;)*) => {$(
+        #[doc = concat!("The value of a ", stringify!($base), " variable. Panics if there is none with this value reference.")]
+        #[inline]
+        #[track_caller]
+        pub fn $get(&self, vr: u32) -> $t {
+            self.$values[self.slot_or_panic(BaseType::$base, vr)]
+        }
+
+        #[doc = concat!("Sets a ", stringify!($base), " variable. Panics if there is none with this value reference.")]
+        #[inline]
+        #[track_caller]
+        pub fn $set(&mut self, vr: u32, value: $t) {
+            let s = self.slot_or_panic(BaseType::$base, vr);
+            self.$values[s] = value;
+        }
+
+        #[doc = concat!("The value of a ", stringify!($base), " variable, if there is one with this value reference.")]
+        #[inline]
+        pub fn $try_get(&self, vr: u32) -> Option<$t> {
+            self.slot(BaseType::$base, vr).map(|s| self.$values[s])
+        }
+    )*};
+}
+
 impl Store {
     /// A store for a description, filled with the start values (0, false or "" where a variable
     /// has no start value).
@@ -265,67 +292,10 @@ impl Store {
         }
     }
 
-    /// The value of a Real variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn real(&self, vr: u32) -> f64 {
-        self.reals[self.slot_or_panic(BaseType::Real, vr)]
-    }
-
-    /// Sets a Real variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn set_real(&mut self, vr: u32, value: f64) {
-        let s = self.slot_or_panic(BaseType::Real, vr);
-        self.reals[s] = value;
-    }
-
-    /// The value of a Real variable, if there is one with this value reference.
-    #[inline]
-    pub fn try_real(&self, vr: u32) -> Option<f64> {
-        self.slot(BaseType::Real, vr).map(|s| self.reals[s])
-    }
-
-    /// The value of an Integer variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn integer(&self, vr: u32) -> i32 {
-        self.integers[self.slot_or_panic(BaseType::Integer, vr)]
-    }
-
-    /// Sets an Integer variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn set_integer(&mut self, vr: u32, value: i32) {
-        let s = self.slot_or_panic(BaseType::Integer, vr);
-        self.integers[s] = value;
-    }
-
-    /// The value of an Integer variable, if there is one with this value reference.
-    #[inline]
-    pub fn try_integer(&self, vr: u32) -> Option<i32> {
-        self.slot(BaseType::Integer, vr).map(|s| self.integers[s])
-    }
-
-    /// The value of a Boolean variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn boolean(&self, vr: u32) -> bool {
-        self.booleans[self.slot_or_panic(BaseType::Boolean, vr)]
-    }
-
-    /// Sets a Boolean variable. Panics if there is none with this value reference.
-    #[inline]
-    #[track_caller]
-    pub fn set_boolean(&mut self, vr: u32, value: bool) {
-        let s = self.slot_or_panic(BaseType::Boolean, vr);
-        self.booleans[s] = value;
-    }
-
-    /// The value of a Boolean variable, if there is one with this value reference.
-    #[inline]
-    pub fn try_boolean(&self, vr: u32) -> Option<bool> {
-        self.slot(BaseType::Boolean, vr).map(|s| self.booleans[s])
+    scalar_accessors! {
+        Real f64, reals: real, set_real, try_real;
+        Integer i32, integers: integer, set_integer, try_integer;
+        Boolean bool, booleans: boolean, set_boolean, try_boolean;
     }
 
     /// The value of a String variable. Panics if there is none with this value reference.

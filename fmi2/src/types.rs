@@ -8,6 +8,7 @@
 
 use core::ffi::{c_char, c_double, c_int, c_uint, c_void};
 use std::fmt;
+use std::mem::MaybeUninit;
 
 /// `fmi2Component`: the opaque instance pointer returned by `fmi2Instantiate`.
 pub type fmi2Component = *mut c_void;
@@ -160,6 +161,37 @@ impl Status {
 impl fmt::Display for Status {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+/// A write-only output array: the importer may pass uninitialized memory, so it is seen as
+/// `MaybeUninit` and only ever written with initialized values. Made by the C boundary
+/// ([`crate::abi`]) from a C array, or from a Rust slice with `Out::from`.
+pub struct Out<'a, T>(pub(crate) &'a mut [MaybeUninit<T>]);
+
+impl<T> Out<'_, T> {
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Whether there is no element.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+
+    /// Writes element `i` (panics if out of bounds).
+    pub fn set(&mut self, i: usize, value: T) {
+        self.0[i].write(value);
+    }
+}
+
+impl<T: Copy> Out<'_, T> {
+    /// Writes `values` to the first `values.len()` elements.
+    pub fn copy_from(&mut self, values: &[T]) {
+        for (o, v) in self.0.iter_mut().zip(values) {
+            o.write(*v);
+        }
     }
 }
 

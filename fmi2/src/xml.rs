@@ -247,21 +247,14 @@ pub fn model_description_xml(desc: &ModelDescription) -> String {
         x.empty("ModelStructure", vec![]);
     } else {
         x.open("ModelStructure", vec![]);
-        if !outputs.is_empty() {
-            x.open("Outputs", vec![]);
-            for i in &outputs {
-                let v = &desc.variables[*i];
-                unknown(&mut x, i + 1, desc.dependency_indices(v, false));
+        for (tag, list, initial) in [("Outputs", &outputs, false), ("InitialUnknowns", &initial_unknowns, true)] {
+            if !list.is_empty() {
+                x.open(tag, vec![]);
+                for i in list {
+                    unknown(&mut x, i + 1, desc.dependency_indices(&desc.variables[*i], initial));
+                }
+                x.close(tag);
             }
-            x.close("Outputs");
-        }
-        if !initial_unknowns.is_empty() {
-            x.open("InitialUnknowns", vec![]);
-            for i in &initial_unknowns {
-                let v = &desc.variables[*i];
-                unknown(&mut x, i + 1, desc.dependency_indices(v, true));
-            }
-            x.close("InitialUnknowns");
         }
         x.close("ModelStructure");
     }

@@ -65,6 +65,14 @@ impl DocFigure {
         }
     }
 
+    /// The `ringtire` command line that redraws the picture (as `<stem>.svg` in its `--out`).
+    pub fn command(self) -> &'static str {
+        match self {
+            DocFigure::Campbell => "ringtire campbell",
+            DocFigure::Frf => "ringtire frf --plot --df 0.5",
+        }
+    }
+
     /// One sentence under the picture.
     pub fn caption(self) -> &'static str {
         match self {

@@ -168,14 +168,15 @@ pub fn documentation_html(spec: &FmuSpec) -> String {
             let _ = write!(
                 html,
                 "<figure>\n<img src=\"{stem}.png\" alt=\"{caption}\" style=\"max-width: 100%\">\n\
-                 <figcaption>{caption}</figcaption>\n</figure>\n",
+                 <figcaption>{caption} Redrawn by <code>{command}</code>.</figcaption>\n</figure>\n",
                 stem = f.stem(),
                 caption = escape(f.caption()),
+                command = escape(f.command()),
             );
         }
         html.push_str(
-            "<p>Drawn with the <code>ringtire</code> command line (<code>ringtire campbell</code>, \
-             <code>ringtire frf --plot</code>), which also writes the CSV behind each picture.</p>\n",
+            "<p>Drawn with the <code>ringtire</code> command line (the command under each picture), which \
+             also writes the CSV behind each picture.</p>\n",
         );
     }
     html.push_str(

@@ -48,6 +48,11 @@ fn the_readme_shows_the_checked_in_svg_pictures() {
     for f in fmu_build::DocFigure::ALL {
         let rel = format!("docs/{}.svg", f.stem());
         assert!(readme.contains(&format!("]({rel})")), "README.md shows {rel}");
+        // The caption's command (`cli/tests/cli.rs` checks that it redraws the picture).
+        let command = f.command().replacen("ringtire", "cargo run --release -p ringtire-cli --", 1);
+        assert!(readme.contains(&format!("`{command} --out target/plots`")), "README.md gives `{command}`");
+        let html = fmu_build::documentation_html(&fmu_build::ringtire());
+        assert!(html.contains(&format!("Redrawn by <code>{}</code>", f.command())), "index.html gives the command");
         let svg = std::fs::read_to_string(root.join(&rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{rel} is an SVG document");
     }

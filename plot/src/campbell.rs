@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use ringtire::RingParams;
 use ringtire::analysis::{CampbellPoint, road_speed_kmh, track_lines, tracked_branches};
 
-use crate::util::{self, AXIS, CAPTION, LABEL, Mark, fmt_num, num, record};
+use crate::util::{self, Axes, CAPTION, FaintGrid, Mark, fmt_num, num, record};
 use crate::{DrawResult, FONT, Figure};
 
 /// One panel: the sweep of one load case.
@@ -84,25 +84,11 @@ impl Figure for CampbellFigure {
                 .set_secondary_coord(road_speed_kmh(s0, p.R)..road_speed_kmh(s1, p.R), 0.0..fmax);
             chart
                 .configure_mesh()
-                .x_desc("rotation speed Ω [rad/s]")
-                .y_desc("frequency [Hz]")
-                .axis_desc_style((FONT, AXIS))
-                .label_style((FONT, LABEL))
-                .x_labels(10)
-                .y_labels(12)
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .bold_line_style(BLACK.mix(0.12))
-                .light_line_style(BLACK.mix(0.04))
+                .x_axis("rotation speed Ω [rad/s]", 10)
+                .y_axis("frequency [Hz]", 12)
+                .faint_grid()
                 .draw()?;
-            chart
-                .configure_secondary_axes()
-                .x_desc("road speed ΩR [km/h]")
-                .axis_desc_style((FONT, AXIS))
-                .label_style((FONT, LABEL))
-                .x_labels(10)
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .draw()?;
+            chart.configure_secondary_axes().x_axis("road speed ΩR [km/h]", 10).draw()?;
             for br in tracked_branches(&panel.points) {
                 let col = util::colour(br.wave_number);
                 chart.draw_series(LineSeries::new(br.points.iter().copied(), col.stroke_width(2)))?;

@@ -57,9 +57,15 @@ impl FrfFigure {
         damping: &Damping,
         progress: &(dyn Fn() + Sync),
     ) -> ringtire::Result<Self> {
-        let map = frf_map(params, scheme, newton, speeds, frequencies_hz, damping, progress)?;
-        let curves = speeds.iter().zip(map).map(|(&omega, points)| FrfCurve { omega, points }).collect();
-        Ok(Self { params: *params, damping: *damping, curves })
+        FrfMapFigure::compute(params, scheme, newton, speeds, frequencies_hz, damping, progress).map(Self::from)
+    }
+}
+
+impl From<FrfMapFigure> for FrfFigure {
+    /// The rows of the map as curves, one per speed.
+    fn from(map: FrfMapFigure) -> Self {
+        let curves = map.speeds.into_iter().zip(map.map).map(|(omega, points)| FrfCurve { omega, points }).collect();
+        Self { params: map.params, damping: map.damping, curves }
     }
 }
 

@@ -1,14 +1,16 @@
 //! Figs. 10, 13, 14: the wheel-centre force per unit base force, magnitude and phase, for one or
 //! several rotation speeds.
 
+use std::ops::Range;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use ringtire::analysis::{db, road_speed_kmh};
 use ringtire::{Damping, FrfPoint, RingParams};
 
-use crate::util::{self, AXIS, LABEL, Mark, fmt_num, num, record, segments};
-use crate::{DrawResult, FONT, Figure};
+use crate::util::{self, Axes, Chart, FaintGrid, Mark, finite_range, fmt_num, num, record, segments};
+use crate::{DrawResult, Figure};
 
 /// The frequency response at one rotation speed.
 #[derive(Clone, Debug)]
@@ -34,17 +36,27 @@ impl FrfFigure {
 
 /// A dB range showing the peaks and at most 120 dB below the highest.
 fn db_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite()) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !(lo.is_finite() && hi.is_finite()) {
+    let Some((lo, hi)) = finite_range(values) else {
         return (-40.0, 40.0);
-    }
+    };
     let lo = lo.max(hi - 120.0);
     let (lo, hi) = ((lo / 10.0).floor() * 10.0, (hi / 10.0).ceil() * 10.0 + 5.0);
     if hi - lo < 20.0 { (lo - 10.0, hi + 10.0) } else { (lo, hi) }
+}
+
+/// One of the two stacked charts over the frequencies `f`, with its axes drawn: values `y` on the
+/// y axis titled `y_desc`, with at most `y_ticks` tick labels.
+fn frequency_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    f: Range<f64>,
+    y: Range<f64>,
+    y_desc: &str,
+    y_ticks: usize,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let mut chart =
+        ChartBuilder::on(area).margin(15).x_label_area_size(50).y_label_area_size(80).build_cartesian_2d(f, y)?;
+    chart.configure_mesh().x_axis("frequency [Hz]", 12).y_axis(y_desc, y_ticks).faint_grid().draw()?;
+    Ok(chart)
 }
 
 impl Figure for FrfFigure {
@@ -74,41 +86,8 @@ impl Figure for FrfFigure {
         let (lo, hi) = db_range(
             self.curves.iter().flat_map(|c| c.points.iter().flat_map(|p| [db(p.zz().norm()), db(p.xx().norm())])),
         );
-        let mut mag = ChartBuilder::on(&top)
-            .margin(15)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(f0..f1, lo..hi)?;
-        mag.configure_mesh()
-            .x_desc("frequency [Hz]")
-            .y_desc("|H| [dB re 1 N/N]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
-            .x_labels(12)
-            .y_labels(10)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .bold_line_style(BLACK.mix(0.12))
-            .light_line_style(BLACK.mix(0.04))
-            .draw()?;
-        let mut phase = ChartBuilder::on(&bottom)
-            .margin(15)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(f0..f1, -180.0..180.0)?;
-        phase
-            .configure_mesh()
-            .x_desc("frequency [Hz]")
-            .y_desc("phase [degrees]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
-            .x_labels(12)
-            .y_labels(9)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .bold_line_style(BLACK.mix(0.12))
-            .light_line_style(BLACK.mix(0.04))
-            .draw()?;
+        let mut mag = frequency_chart(&top, f0..f1, lo..hi, "|H| [dB re 1 N/N]", 10)?;
+        let mut phase = frequency_chart(&bottom, f0..f1, -180.0..180.0, "phase [degrees]", 9)?;
         let mut legend = vec![(Mark::Header, "Rotation speed Ω".to_string())];
         for (k, c) in self.curves.iter().enumerate() {
             let col = util::colour(k);

@@ -8,8 +8,8 @@ use plotters::style::colors::colormaps::ViridisRGB;
 use ringtire::analysis::{db, road_speed_kmh};
 use ringtire::{Damping, FrfPoint, RingParams};
 
-use crate::util::{self, AXIS, LABEL, fmt_num, num, record};
-use crate::{DrawResult, FONT, Figure};
+use crate::util::{self, Axes, finite_range, fmt_num, num, record};
+use crate::{DrawResult, Figure};
 
 /// `map[speed][frequency]`, as [`ringtire::analysis::frf_map`] returns it.
 #[derive(Clone, Debug)]
@@ -27,14 +27,9 @@ impl FrfMapFigure {
 
     /// The colour scale, dB: from the highest value down 60 dB at most.
     pub fn colour_range(&self) -> (f64, f64) {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        for v in self.map.iter().flatten().map(|p| db(p.zz().norm())).filter(|v| v.is_finite()) {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-        if !(lo.is_finite() && hi.is_finite()) {
+        let Some((lo, hi)) = finite_range(self.map.iter().flatten().map(|p| db(p.zz().norm()))) else {
             return (-40.0, 40.0);
-        }
+        };
         let hi = (hi / 5.0).ceil() * 5.0;
         let lo = ((lo / 5.0).floor() * 5.0).max(hi - 60.0);
         if hi - lo < 10.0 { (hi - 10.0, hi) } else { (lo, hi) }
@@ -96,24 +91,11 @@ impl Figure for FrfMapFigure {
         }
         chart
             .configure_mesh()
-            .x_desc("frequency [Hz]")
-            .y_desc("rotation speed Ω [rad/s]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
-            .x_labels(12)
-            .y_labels(10)
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
+            .x_axis("frequency [Hz]", 12)
+            .y_axis("rotation speed Ω [rad/s]", 10)
             .disable_mesh()
             .draw()?;
-        chart
-            .configure_secondary_axes()
-            .y_desc("road speed ΩR [km/h]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
-            .y_labels(10)
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .draw()?;
+        chart.configure_secondary_axes().y_axis("road speed ΩR [km/h]", 10).draw()?;
         // The colour bar.
         let mut cb = ChartBuilder::on(&bar)
             .margin_top(15)
@@ -132,8 +114,7 @@ impl Figure for FrfMapFigure {
             .disable_mesh()
             .disable_x_axis()
             .y_desc("|H_zz| [dB re 1 N/N]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
+            .fonts()
             .y_labels(8)
             .y_label_formatter(&|v| fmt_num(v.round()))
             .draw()?;

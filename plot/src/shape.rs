@@ -8,7 +8,7 @@ use ringtire::RingParams;
 use ringtire::analysis::displaced_positions;
 use ringtire::ring::frame::node_angle;
 
-use crate::util::{self, AXIS, LABEL, LEGEND, Mark, closed, equal_ranges, fmt_num, num, record};
+use crate::util::{self, Axes, LEGEND, Mark, closed, equal_ranges, fmt_num, num, record};
 use crate::{DrawResult, FONT, Figure};
 
 /// The stationary shapes of one load case, displacements magnified by `exaggeration`.
@@ -73,8 +73,7 @@ impl Figure for ShapeFigure {
             .configure_mesh()
             .x_desc("x, forward [m]")
             .y_desc("z, up [m]")
-            .axis_desc_style((FONT, AXIS))
-            .label_style((FONT, LABEL))
+            .fonts()
             .x_label_formatter(&|v| metres(*v))
             .y_label_formatter(&|v| metres(*v))
             .light_line_style(WHITE.mix(0.0))

@@ -1,9 +1,11 @@
-//! Shared pieces: colours, number formatting, titles, equal-scale ranges, legends.
+//! Shared pieces: colours, number formatting, titles, axes, equal-scale ranges, legends.
 
 use std::fmt::Write as _;
 use std::ops::Range;
 
+use plotters::chart::{MeshStyle, SecondaryMeshStyle};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -101,6 +103,64 @@ pub(crate) fn heading<DB: DrawingBackend>(
         )?;
     }
     Ok(rest)
+}
+
+/// A chart with `f64` coordinates on both axes.
+pub(crate) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A tick label as a whole number.
+fn whole(v: &f64) -> String {
+    format!("{v:.0}")
+}
+
+/// The axis styling the charts share, on `plotters`' builders of the primary ([`MeshStyle`]) and
+/// the secondary ([`SecondaryMeshStyle`]) axes.
+pub(crate) trait Axes {
+    /// Axis titles and tick labels in the figures' font and sizes.
+    fn fonts(&mut self) -> &mut Self;
+    /// The x axis titled `desc`, with at most `ticks` tick labels, whole numbers, in the figures' font.
+    fn x_axis(&mut self, desc: &str, ticks: usize) -> &mut Self;
+    /// The y axis titled `desc`, with at most `ticks` tick labels, whole numbers, in the figures' font.
+    fn y_axis(&mut self, desc: &str, ticks: usize) -> &mut Self;
+}
+
+// The two builders have these methods under the same names but no trait in common.
+macro_rules! impl_axes {
+    ($($style:ident),*) => {$(
+        impl<DB: DrawingBackend> Axes for $style<'_, '_, RangedCoordf64, RangedCoordf64, DB> {
+            fn fonts(&mut self) -> &mut Self {
+                self.axis_desc_style((FONT, AXIS)).label_style((FONT, LABEL))
+            }
+            fn x_axis(&mut self, desc: &str, ticks: usize) -> &mut Self {
+                self.x_desc(desc).x_labels(ticks).x_label_formatter(&whole).fonts()
+            }
+            fn y_axis(&mut self, desc: &str, ticks: usize) -> &mut Self {
+                self.y_desc(desc).y_labels(ticks).y_label_formatter(&whole).fonts()
+            }
+        }
+    )*};
+}
+impl_axes!(MeshStyle, SecondaryMeshStyle);
+
+/// The faint grid of the frequency and speed charts.
+pub(crate) trait FaintGrid {
+    fn faint_grid(&mut self) -> &mut Self;
+}
+
+impl<DB: DrawingBackend> FaintGrid for MeshStyle<'_, '_, RangedCoordf64, RangedCoordf64, DB> {
+    fn faint_grid(&mut self) -> &mut Self {
+        self.bold_line_style(BLACK.mix(0.12)).light_line_style(BLACK.mix(0.04))
+    }
+}
+
+/// The least and the greatest of the finite `values` (`None` without any).
+pub(crate) fn finite_range(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
 }
 
 /// x and y ranges around the box [x0, x1] x [y0, y1] with the same scale on both axes in a

@@ -7,7 +7,8 @@ use std::sync::Arc;
 
 use faer::c64;
 
-use crate::dynamics::{Inputs, Integrator, LinearRing, Method};
+use super::integrator::{Integrator, Method};
+use super::ring::{LinearRing, RingInputs};
 use crate::error::{Error, Result};
 
 /// Least-squares fit of y_k = Re(A e^{i omega t_k}) + c over samples (t_k, y_k): A, complex
@@ -84,7 +85,11 @@ pub fn harmonic_response(
     }
     let drive = |t: f64| {
         let x = (omega * t).cos();
-        if along_x { Inputs { base_fx: x, ..Inputs::default() } } else { Inputs { base_fz: x, ..Inputs::default() } }
+        if along_x {
+            RingInputs { base_fx: x, ..RingInputs::default() }
+        } else {
+            RingInputs { base_fz: x, ..RingInputs::default() }
+        }
     };
     let mut it = Integrator::new(sys.clone(), method, dt, drive(0.0), 0.0)?;
     let hub0 = it.outputs();

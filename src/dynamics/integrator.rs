@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use crate::dynamics::{Inputs, LinearSystem, Solve};
+use super::system::{IntegratorState, LinearSystem, Signals, Solve};
 use crate::error::{Error, Result};
 
 /// The time-stepping scheme.
@@ -72,35 +72,33 @@ impl Method {
 /// The inputs over a step as functions of the time tau (s) from its start, a quadratic:
 /// x(tau) = value + d1 tau + d2 tau^2 / 2 (units of the input per s and per s^2).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct InputPath {
-    pub value: Inputs,
-    pub d1: Inputs,
-    pub d2: Inputs,
+pub struct InputPath<I: Signals> {
+    pub value: I,
+    pub d1: I,
+    pub d2: I,
 }
 
-impl InputPath {
+impl<I: Signals> InputPath<I> {
     /// The inputs held at `value`.
-    pub fn hold(value: Inputs) -> Self {
-        InputPath { value, ..InputPath::default() }
+    pub fn hold(value: I) -> Self {
+        InputPath { value, d1: I::default(), d2: I::default() }
     }
 
     /// x(tau).
-    pub fn at(&self, tau: f64) -> Inputs {
-        let (x, d1, d2) = (self.value.to_array(), self.d1.to_array(), self.d2.to_array());
-        Inputs::from_array(std::array::from_fn(|k| x[k] + tau * (d1[k] + 0.5 * tau * d2[k])))
+    pub fn at(&self, tau: f64) -> I {
+        I::from_fn(|k| self.value.get(k) + tau * (self.d1.get(k) + 0.5 * tau * self.d2.get(k)))
     }
 
     /// dx/dtau at tau.
-    pub fn rate(&self, tau: f64) -> Inputs {
-        let (d1, d2) = (self.d1.to_array(), self.d2.to_array());
-        Inputs::from_array(std::array::from_fn(|k| d1[k] + tau * d2[k]))
+    pub fn rate(&self, tau: f64) -> I {
+        I::from_fn(|k| self.d1.get(k) + tau * self.d2.get(k))
     }
 
     /// Every coefficient must be finite.
     pub fn validate(&self) -> Result<()> {
         self.value.validate()?;
         for (what, c) in [("first", &self.d1), ("second", &self.d2)] {
-            if c.to_array().iter().any(|x| !x.is_finite()) {
+            if !c.is_finite() {
                 return Err(Error::Invalid(format!("the {what} time derivative of an input is not finite")));
             }
         }
@@ -113,109 +111,6 @@ struct CacheEntry {
     mode: u8,
     factor: Arc<dyn Solve>,
     last_used: u64,
-}
-
-/// The state of the integrator: everything needed to continue a run bit for bit.
-#[derive(Clone, Debug, PartialEq)]
-pub struct IntegratorState {
-    pub time: f64,
-    pub u: Vec<f64>,
-    pub v: Vec<f64>,
-    /// The (algorithmic) acceleration of the forces other than the input-rate forces: with
-    /// Newmark, M a = f(inputs) - C v - K u at `time`. The rate forces act as impulses on v.
-    pub a: Vec<f64>,
-    /// Inputs in effect at `time`.
-    pub inputs: Inputs,
-    /// The reported input rates (per second): the mean over the last maxStep seconds (see
-    /// [`Inputs::window_rate`]); they enter the outputs and the contact's open/closed decision,
-    /// while the dynamics receive the rate forces as exact impulses.
-    pub rates: Inputs,
-    /// The system's configuration (e.g. contact closed or open).
-    pub mode: u8,
-    /// The canonical step sizes, most recently used first: a requested step within 1e-9
-    /// relative of one of them is taken as that one (master clocks drift by a few ULPs). Part of
-    /// the state, so that a restored run picks the same step sizes bit for bit.
-    pub steps: Vec<f64>,
-}
-
-impl IntegratorState {
-    /// Appends the state as little-endian bytes (bit patterns preserved): time, inputs, rates,
-    /// configuration, step sizes, then u, v, a.
-    pub fn encode(&self, out: &mut Vec<u8>) {
-        let mut f = |x: f64| out.extend_from_slice(&x.to_le_bytes());
-        f(self.time);
-        for x in self.inputs.to_array().into_iter().chain(self.rates.to_array()) {
-            f(x);
-        }
-        out.push(self.mode);
-        for list in [&self.steps, &self.u, &self.v, &self.a] {
-            out.extend_from_slice(&(list.len() as u64).to_le_bytes());
-            for &x in list.iter() {
-                out.extend_from_slice(&x.to_le_bytes());
-            }
-        }
-    }
-
-    /// The inverse of [`IntegratorState::encode`] for a system of `dim` unknowns; every byte must
-    /// be used.
-    pub fn decode(bytes: &[u8], dim: usize) -> Result<Self> {
-        let (state, used) = Self::decode_prefix(bytes, dim)?;
-        if used != bytes.len() {
-            return Err(Error::Invalid(format!("integrator state: {} trailing bytes", bytes.len() - used)));
-        }
-        Ok(state)
-    }
-
-    /// [`IntegratorState::decode`] of the front of `bytes`: the state and the number of bytes
-    /// it used (a caller's own data may follow).
-    pub fn decode_prefix(bytes: &[u8], dim: usize) -> Result<(Self, usize)> {
-        let mut pos = 0usize;
-        let mut take = |n: usize, what: &str| -> Result<&[u8]> {
-            let end = pos.checked_add(n).filter(|&e| e <= bytes.len()).ok_or_else(|| {
-                Error::Invalid(format!(
-                    "integrator state truncated while reading {what} (at byte {pos} of {})",
-                    bytes.len()
-                ))
-            })?;
-            let s = &bytes[pos..end];
-            pos = end;
-            Ok(s)
-        };
-        let mut f64_at =
-            |what: &str| -> Result<f64> { Ok(f64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes"))) };
-        let time = f64_at("time")?;
-        let mut signals = [0.0; 12];
-        for x in signals.iter_mut() {
-            *x = f64_at("inputs")?;
-        }
-        let mode = take(1, "configuration")?[0];
-        let mut list = |what: &str, expected: Option<usize>, max: usize| -> Result<Vec<f64>> {
-            let n = u64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes"));
-            if n > max as u64 || expected.is_some_and(|e| n != e as u64) {
-                return Err(Error::Invalid(format!(
-                    "integrator state: {n} values of {what} saved, {} expected",
-                    expected.unwrap_or(max)
-                )));
-            }
-            (0..n).map(|_| Ok(f64::from_le_bytes(take(8, what)?.try_into().expect("8 bytes")))).collect()
-        };
-        let steps = list("step sizes", None, CACHE_SIZE)?;
-        let (u, v, a) = (list("u", Some(dim), dim)?, list("v", Some(dim), dim)?, list("a", Some(dim), dim)?);
-        let used = pos;
-        Ok((
-            IntegratorState {
-                time,
-                u,
-                v,
-                a,
-                inputs: Inputs::from_array(signals[..6].try_into().expect("6 inputs")),
-                rates: Inputs::from_array(signals[6..].try_into().expect("6 rates")),
-                mode,
-                steps,
-            },
-            used,
-        ))
-    }
 }
 
 /// Magnitudes below this (in SI units: m, m/s, m/s^2, rad, N) are set to zero after each step.
@@ -249,8 +144,8 @@ pub struct Integrator<S: LinearSystem> {
     cache: Vec<CacheEntry>,
     clock: u64,
     factorisations: usize,
-    state: IntegratorState,
-    backup: IntegratorState,
+    state: IntegratorState<S::Inputs>,
+    backup: IntegratorState<S::Inputs>,
     rhs: Vec<f64>,
     tmp: Vec<f64>,
     u_new: Vec<f64>,
@@ -292,7 +187,7 @@ const DT_MATCH: f64 = 1e-9;
 impl<S: LinearSystem> Integrator<S> {
     /// An integrator at rest in the reference state (u = v = 0) with the given inputs at
     /// `time`; the initial acceleration is consistent: M a0 = f0 - C v0 - K u0.
-    pub fn new(sys: Arc<S>, method: Method, max_step: f64, inputs: Inputs, time: f64) -> Result<Self> {
+    pub fn new(sys: Arc<S>, method: Method, max_step: f64, inputs: S::Inputs, time: f64) -> Result<Self> {
         method.validate()?;
         if !(max_step.is_finite() && max_step > 0.0) {
             return Err(Error::Invalid(format!("maxStep = {max_step} s must be finite and > 0")));
@@ -306,7 +201,7 @@ impl<S: LinearSystem> Integrator<S> {
             v: vec![0.0; n],
             a: vec![0.0; n],
             inputs,
-            rates: Inputs::default(),
+            rates: S::Inputs::default(),
             mode,
             steps: Vec::new(),
         };
@@ -347,15 +242,21 @@ impl<S: LinearSystem> Integrator<S> {
         self.state.time
     }
 
-    pub fn state(&self) -> &IntegratorState {
+    pub fn state(&self) -> &IntegratorState<S::Inputs> {
         &self.state
     }
 
     /// Restores a state saved with [`Integrator::state`] (same system).
-    pub fn restore(&mut self, state: &IntegratorState) -> Result<()> {
+    pub fn restore(&mut self, state: &IntegratorState<S::Inputs>) -> Result<()> {
         let n = self.sys.dim();
         if state.u.len() != n || state.v.len() != n || state.a.len() != n {
             return Err(Error::Invalid(format!("state has the wrong size (expected {n} unknowns)")));
+        }
+        if state.steps.len() > CACHE_SIZE {
+            return Err(Error::Invalid(format!(
+                "state has {} canonical step sizes, at most {CACHE_SIZE} expected",
+                state.steps.len()
+            )));
         }
         self.state = state.clone();
         Ok(())
@@ -395,7 +296,7 @@ impl<S: LinearSystem> Integrator<S> {
     /// M^-1 (f(inputs) - f(before) - C M^-1 B delta). Nothing changes if the inputs are the ones
     /// in effect; successive jumps add up to the jump to the last value. On error (non-finite
     /// inputs, or a jump out of the model's range) the state is left unchanged.
-    pub fn set_inputs(&mut self, inputs: &Inputs) -> Result<()> {
+    pub fn set_inputs(&mut self, inputs: &S::Inputs) -> Result<()> {
         inputs.validate()?;
         if *inputs != self.state.inputs {
             self.sys.check_state(&self.state.u, inputs)?;
@@ -405,7 +306,7 @@ impl<S: LinearSystem> Integrator<S> {
     }
 
     /// The jump of [`Integrator::set_inputs`] without the range check (a step checks its end).
-    fn jump_to(&mut self, inputs: &Inputs) {
+    fn jump_to(&mut self, inputs: &S::Inputs) {
         let s = &mut self.state;
         if *inputs != s.inputs {
             self.sys.jump(s.mode, &s.inputs, inputs, &mut s.v, &mut s.a);
@@ -416,8 +317,8 @@ impl<S: LinearSystem> Integrator<S> {
     /// Sets the reported input rates at the current time (they enter the outputs, such as the
     /// damper forces of a moving wheel centre, and the contact's open/closed decisions), for
     /// example those of the path the next step will follow. The motion is not changed.
-    pub fn set_rates(&mut self, rates: &Inputs) -> Result<()> {
-        if rates.to_array().iter().any(|x| !x.is_finite()) {
+    pub fn set_rates(&mut self, rates: &S::Inputs) -> Result<()> {
+        if !rates.is_finite() {
             return Err(Error::Invalid("an input rate is not finite".into()));
         }
         self.state.rates = *rates;
@@ -431,7 +332,7 @@ impl<S: LinearSystem> Integrator<S> {
     /// the reported rates are the path's slope at the end of each step. On error the jump, if
     /// any, stays (the inputs at the start are the path's; the steps check the state's range),
     /// the rest of the state is unchanged.
-    pub fn advance_along(&mut self, h: f64, path: &InputPath) -> Result<()> {
+    pub fn advance_along(&mut self, h: f64, path: &InputPath<S::Inputs>) -> Result<()> {
         self.check_step(h)?;
         path.validate()?;
         let at_end = path.at(h);
@@ -464,7 +365,7 @@ impl<S: LinearSystem> Integrator<S> {
 
     /// Takes the sub-steps of a request of h seconds; `point(j, steps)` gives the inputs at the
     /// end of sub-step j (1-based) and the rates reported there.
-    fn advance_by(&mut self, h: f64, point: &dyn Fn(usize, usize) -> (Inputs, Inputs)) -> Result<()> {
+    fn advance_by(&mut self, h: f64, point: &dyn Fn(usize, usize) -> (S::Inputs, S::Inputs)) -> Result<()> {
         let steps = self.check_step(h)?;
         let dt = h / steps as f64;
         let saved_rates = self.state.rates;
@@ -504,20 +405,20 @@ impl<S: LinearSystem> Integrator<S> {
     /// are applied as their exact impulse B (input change), so an input that jumps within a
     /// vanishing h gives the velocity impulse it physically is, and no division by h can
     /// overflow. The rates reported afterwards (outputs, contact decisions) are the mean over
-    /// the last maxStep ([`Inputs::window_rate`]). On error the state is left unchanged.
-    pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<()> {
+    /// the last maxStep ([`Signals::window_rate`]). On error the state is left unchanged.
+    pub fn advance(&mut self, h: f64, inputs: &S::Inputs) -> Result<()> {
         self.check_step(h)?;
         inputs.validate()?;
         let start = self.state.inputs;
-        let rates = Inputs::window_rate(&Inputs::delta(&start, inputs), &self.state.rates, h, self.max_step);
+        let rates = Signals::window_rate(&Signals::delta(&start, inputs), &self.state.rates, h, self.max_step);
         self.advance_by(h, &|j, steps| {
-            (if j == steps { *inputs } else { Inputs::lerp(&start, inputs, j as f64 / steps as f64) }, rates)
+            (if j == steps { *inputs } else { Signals::lerp(&start, inputs, j as f64 / steps as f64) }, rates)
         })
     }
 
     /// One step of size dt to the inputs `next` (rates as set in the state). A step that ends in
     /// another configuration (a contact opening or closing) is redone once in that configuration.
-    fn step(&mut self, dt: f64, next: &Inputs) -> Result<()> {
+    fn step(&mut self, dt: f64, next: &S::Inputs) -> Result<()> {
         let dt = self.canonical_step(dt);
         let mut mode = self.state.mode;
         for attempt in 0..2 {
@@ -555,7 +456,7 @@ impl<S: LinearSystem> Integrator<S> {
     /// As dt tends to zero the matrix tends to (1 - alpha_m) M and every update adds a term of
     /// order dt to a value that is kept: no digit is lost (the displacement form divides the
     /// round-off of u by beta dt^2).
-    fn trial(&mut self, dt: f64, next: &Inputs, mode: u8) -> Result<()> {
+    fn trial(&mut self, dt: f64, next: &S::Inputs, mode: u8) -> Result<()> {
         let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
         let slot = self.factor_for(dt, mode)?;
         let (wf, half_dt2) = (1.0 - alpha_f, 0.5 * dt * dt);
@@ -566,7 +467,7 @@ impl<S: LinearSystem> Integrator<S> {
         let (rhs, q) = (&mut self.rhs[..n], &mut self.tmp[..n]);
         let (u_new, v_new) = (&mut self.u_new[..n], &mut self.v_new[..n]);
         // q = M^-1 p, p the impulse of the rate forces (none while the inputs hold still).
-        let impulse = sys.velocity_impulse(mode, &Inputs::delta(&s.inputs, next), q);
+        let impulse = sys.velocity_impulse(mode, &Signals::delta(&s.inputs, next), q);
         // The predictors u~, v~ into u_new, v_new; rhs starts at -alpha_m M a.
         let (cu, cv) = ((1.0 - 2.0 * beta) * half_dt2, (1.0 - gamma) * dt);
         if impulse {

@@ -5,11 +5,11 @@
 
 use std::sync::{Arc, Mutex};
 
-use crate::dynamics::block::{BlockCyclicLu, BlockCyclicMat, PlanarBlockCyclicMat};
-use crate::dynamics::{Inputs, IntegratorState, LinearSystem, Solve};
+use super::block::{BlockCyclicLu, BlockCyclicMat, PlanarBlockCyclicMat};
+use super::system::{IntegratorState, LinearSystem, Signals, Solve};
 use crate::error::{Error, Result};
-use crate::ring::frame;
 use crate::ring::matrices::Matrices;
+use crate::ring::{frame, spec};
 use crate::sparse::{CscMat, DOF, SparseLu};
 
 /// Rayleigh damping D = alphaM M + betaK K.
@@ -23,11 +23,8 @@ pub struct Rayleigh {
 
 impl Rayleigh {
     pub fn validate(&self) -> Result<()> {
-        for (name, v, max) in [("alphaM", self.alpha_m, 1e6), ("betaK", self.beta_k, 1.0)] {
-            if !(v.is_finite() && (0.0..=max).contains(&v)) {
-                return Err(Error::Invalid(format!("`{name}` = {v} is outside the allowed range [0, {max:e}]")));
-            }
-        }
+        spec::ALPHA_M.check(self.alpha_m)?;
+        spec::BETA_K.check(self.beta_k)?;
         Ok(())
     }
 }
@@ -48,26 +45,16 @@ pub struct Contact {
 
 impl Contact {
     pub fn validate(&self) -> Result<()> {
-        if !(self.stiffness.is_finite() && self.stiffness > 0.0 && self.stiffness <= 1e12) {
-            return Err(Error::Invalid(format!(
-                "`kContact` = {} N/m is outside the allowed range (0, 1e12]",
-                self.stiffness
-            )));
-        }
-        if !(self.damping.is_finite() && (0.0..=1e9).contains(&self.damping)) {
-            return Err(Error::Invalid(format!(
-                "`cContact` = {} N s/m is outside the allowed range [0, 1e9]",
-                self.damping
-            )));
-        }
+        spec::K_CONTACT.check(self.stiffness)?;
+        spec::C_CONTACT.check(self.damping)?;
         Ok(())
     }
 }
 
-/// Configurations of the ring: the contact spring is absent (prescribed base force, or lift-off)
-/// or present.
-pub(crate) const OPEN: u8 = 0;
-pub(crate) const CLOSED: u8 = 1;
+/// Configurations of a system with a road contact: the contact spring is absent (prescribed
+/// base force, or lift-off) or present.
+pub const OPEN: u8 = 0;
+pub const CLOSED: u8 = 1;
 
 impl Contact {
     /// Vertical displacement (up) of the base node from a state whose first two unknowns are
@@ -77,38 +64,39 @@ impl Contact {
         u[0] * er[1] + u[1] * et[1]
     }
 
-    /// The contact force load + k d + c d' (not clipped at zero), d = road - base.
-    pub(crate) fn force(&self, load: f64, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> f64 {
-        let d = inputs.road_z - Self::base_up(u);
-        let d_rate = rates.road_z - Self::base_up(v);
+    /// The contact force load + k d + c d' (not clipped at zero), d = road - base, for the road
+    /// height `road_z` (m) rising at `road_rate` (m/s).
+    pub fn force(&self, load: f64, u: &[f64], v: &[f64], road_z: f64, road_rate: f64) -> f64 {
+        let d = road_z - Self::base_up(u);
+        let d_rate = road_rate - Self::base_up(v);
         load + self.stiffness * d + self.damping * d_rate
     }
 
     /// The configuration a state calls for: closed while the contact pushes.
-    pub(crate) fn mode_for(&self, load: f64, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
-        if self.force(load, u, v, inputs, rates) > 0.0 { CLOSED } else { OPEN }
+    pub fn mode_for(&self, load: f64, u: &[f64], v: &[f64], road_z: f64, road_rate: f64) -> u8 {
+        if self.force(load, u, v, road_z, road_rate) > 0.0 { CLOSED } else { OPEN }
     }
 
-    /// The configuration at rest (u = v = 0).
-    pub(crate) fn initial_mode(&self, load: f64, inputs: &Inputs) -> u8 {
-        if load + self.stiffness * inputs.road_z > 0.0 { CLOSED } else { OPEN }
+    /// The configuration at rest (u = v = 0) on a road at height `road_z`.
+    pub fn initial_mode(&self, load: f64, road_z: f64) -> u8 {
+        if load + self.stiffness * road_z > 0.0 { CLOSED } else { OPEN }
     }
 
     /// The part of the upward base force that is not proportional to the base motion (which the
     /// contact spring and damper add to K and C while closed) nor to the road's rate: the road
-    /// moving the spring's far end (closed), or the stationary load released (open).
-    pub(crate) fn input_force(&self, mode: u8, load: f64, inputs: &Inputs) -> f64 {
-        if mode == CLOSED { self.stiffness * inputs.road_z } else { -load }
+    /// at `road_z` moving the spring's far end (closed), or the stationary load released (open).
+    pub fn input_force(&self, mode: u8, load: f64, road_z: f64) -> f64 {
+        if mode == CLOSED { self.stiffness * road_z } else { -load }
     }
 
     /// The impulse of the upward base force of the damper's far end moved by the road by
     /// `road_dz` (closed), N s.
-    pub(crate) fn input_impulse(&self, mode: u8, road_dz: f64) -> f64 {
+    pub fn input_impulse(&self, mode: u8, road_dz: f64) -> f64 {
         if mode == CLOSED { self.damping * road_dz } else { 0.0 }
     }
 
     /// Contact spring and damper (N/m, N s/m) in configuration `mode`.
-    pub(crate) fn terms(contact: Option<Contact>, mode: u8) -> (f64, f64) {
+    pub fn terms(contact: Option<Contact>, mode: u8) -> (f64, f64) {
         match (contact, mode) {
             (Some(c), CLOSED) => (c.stiffness, c.damping),
             _ => (0.0, 0.0),
@@ -116,9 +104,42 @@ impl Contact {
     }
 }
 
+/// The signals that drive the ring (vehicle frame: x forward, z up).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RingInputs {
+    /// Dynamic contact force on the ring's base node, N.
+    pub base_fx: f64,
+    pub base_fz: f64,
+    /// Wheel-centre displacement from its stationary position, m.
+    pub hub_x: f64,
+    pub hub_z: f64,
+    /// Road height under the contact point relative to its stationary level, m (with a road
+    /// contact).
+    pub road_z: f64,
+}
+
+impl Signals for RingInputs {
+    const NAMES: &'static [&'static str] = &["baseFx", "baseFz", "hubX", "hubZ", "roadZ"];
+
+    fn get(&self, k: usize) -> f64 {
+        match k {
+            0 => self.base_fx,
+            1 => self.base_fz,
+            2 => self.hub_x,
+            3 => self.hub_z,
+            4 => self.road_z,
+            _ => panic!("the ring has {} inputs, not {}", Self::NAMES.len(), k + 1),
+        }
+    }
+
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        RingInputs { base_fx: f(0), base_fz: f(1), hub_x: f(2), hub_z: f(3), road_z: f(4) }
+    }
+}
+
 /// Outputs computed from the state.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Outputs {
+pub struct RingOutputs {
     /// Total force the ring exerts on the wheel centre (87): stationary plus dynamic part,
     /// including the sidewall dampers of betaK, N.
     pub hub_fx: f64,
@@ -165,6 +186,7 @@ pub struct LinearRing {
     pub(crate) translation: [Vec<f64>; 2],
     /// Hub force per metre of wheel-centre displacement at zero ring motion.
     pub(crate) s_hub: [[f64; 2]; 2],
+    /// The stationary hub force (x, z), N.
     pub(crate) hub_static: [f64; 2],
     /// R dtheta: converts per-unit-length nodal quantities to totals.
     pub(crate) r_dtheta: f64,
@@ -260,6 +282,44 @@ impl LinearRing {
         self.s_hub[1][1]
     }
 
+    // The maps a system built on the ring (such as a vehicle coupled at the wheel centre) needs.
+
+    /// R dtheta, m: converts the per-unit-length nodal quantities (mass, forces) to totals.
+    pub fn r_dtheta(&self) -> f64 {
+        self.r_dtheta
+    }
+
+    /// The vehicle load, the stationary contact force, N.
+    pub fn load(&self) -> f64 {
+        self.load
+    }
+
+    /// C + alphaM M + betaK K (C the gyroscopic matrix), on the pattern of K.
+    pub fn damped_gyroscopic(&self) -> &CscMat<f64> {
+        &self.c_damped
+    }
+
+    /// The force per unit length per newton of base force in x and in z: non-zero at the base
+    /// node's (u, w) only.
+    pub fn base_unit(&self) -> [[f64; 2]; 2] {
+        self.base_unit
+    }
+
+    /// The forces per unit length of the sidewall springs' far ends moved by 1 m in x and in z.
+    pub fn hub_unit(&self) -> &[Vec<f64>; 2] {
+        &self.hub_unit
+    }
+
+    /// The rows of the hub force map (87), q -> force in x and in z, N per unit q.
+    pub fn hub_force_rows(&self) -> &[Vec<f64>; 2] {
+        &self.g
+    }
+
+    /// The stationary hub force (x, z), N.
+    pub fn hub_static(&self) -> [f64; 2] {
+        self.hub_static
+    }
+
     /// The same ring standing on a road through a unilateral contact spring and damper.
     pub fn with_contact(mut self, contact: Contact) -> Result<Self> {
         contact.validate()?;
@@ -286,7 +346,8 @@ impl LinearRing {
 }
 
 impl LinearSystem for LinearRing {
-    type Outputs = Outputs;
+    type Inputs = RingInputs;
+    type Outputs = RingOutputs;
 
     fn dim(&self) -> usize {
         self.m_diag.len()
@@ -320,19 +381,19 @@ impl LinearSystem for LinearRing {
     /// Base force at node 0 and the sidewall spring ends moved by the hub displacement; with a
     /// road contact, the road moving the far end of the contact spring (closed) or the
     /// stationary load released (lift-off).
-    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &RingInputs, y: &mut [f64]) {
         self.hub_add(s * inputs.hub_x, s * inputs.hub_z, y);
         for (k, yk) in y.iter_mut().take(2).enumerate() {
             *yk += s * (inputs.base_fx * self.base_unit[0][k] + inputs.base_fz * self.base_unit[1][k]);
         }
         if let Some(c) = self.contact {
-            self.base_up_add(s * c.input_force(mode, self.load, inputs), y);
+            self.base_up_add(s * c.input_force(mode, self.load, inputs.road_z), y);
         }
     }
 
     /// With betaK, the sidewall dampers' far ends moved with the wheel centre; with a road
     /// contact (closed), the contact damper's far end moved with the road.
-    fn velocity_impulse(&self, mode: u8, delta: &Inputs, dv: &mut [f64]) -> bool {
+    fn velocity_impulse(&self, mode: u8, delta: &RingInputs, dv: &mut [f64]) -> bool {
         let bk = self.rayleigh.beta_k;
         let (dx, dz) = (bk * delta.hub_x, bk * delta.hub_z);
         let road = self.contact.map_or(0.0, |c| c.input_impulse(mode, delta.road_z));
@@ -353,8 +414,8 @@ impl LinearSystem for LinearRing {
     /// The jump in one pass over the unknowns: the sidewall springs' far ends moved by the
     /// change of (hubX, hubZ) and their dampers' impulse, then the base node's share (base
     /// force, contact spring and damper).
-    fn jump(&self, mode: u8, from: &Inputs, to: &Inputs, v: &mut [f64], a: &mut [f64]) {
-        let d = Inputs::delta(from, to);
+    fn jump(&self, mode: u8, from: &RingInputs, to: &RingInputs, v: &mut [f64], a: &mut [f64]) {
+        let d = RingInputs::delta(from, to);
         let bk = self.rayleigh.beta_k;
         let (ix, iz) = (bk * d.hub_x, bk * d.hub_z);
         let road = self.contact.map_or(0.0, |c| c.input_impulse(mode, d.road_z));
@@ -373,7 +434,7 @@ impl LinearSystem for LinearRing {
         let (ux, up) = (self.base_unit[0], self.base_unit[1]);
         let mut f = [d.base_fx * ux[0] + d.base_fz * up[0], d.base_fx * ux[1] + d.base_fz * up[1]];
         if let Some(c) = self.contact {
-            let df = c.input_force(mode, self.load, to) - c.input_force(mode, self.load, from);
+            let df = c.input_force(mode, self.load, to.road_z) - c.input_force(mode, self.load, from.road_z);
             f = [f[0] + df * up[0], f[1] + df * up[1]];
         }
         // The road's impulse is upward at the base node; the contact damper (closed) acts on
@@ -396,17 +457,17 @@ impl LinearSystem for LinearRing {
         }
     }
 
-    fn initial_mode(&self, inputs: &Inputs) -> u8 {
-        self.contact.map_or(OPEN, |c| c.initial_mode(self.load, inputs))
+    fn initial_mode(&self, inputs: &RingInputs) -> u8 {
+        self.contact.map_or(OPEN, |c| c.initial_mode(self.load, inputs.road_z))
     }
 
-    fn mode_for(&self, mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
-        self.contact.map_or(mode, |c| c.mode_for(self.load, u, v, inputs, rates))
+    fn mode_for(&self, mode: u8, u: &[f64], v: &[f64], inputs: &RingInputs, rates: &RingInputs) -> u8 {
+        self.contact.map_or(mode, |c| c.mode_for(self.load, u, v, inputs.road_z, rates.road_z))
     }
 
     /// The total deformation (stationary plus vibration, without the rigid translation by the
     /// wheel centre) must stay within R/2, the range of the linear sidewall springs (56).
-    fn check_state(&self, u: &[f64], inputs: &Inputs) -> Result<()> {
+    fn check_state(&self, u: &[f64], inputs: &RingInputs) -> Result<()> {
         let limit = 0.5 * self.matrices.ring.params().R;
         // Quick bound: |u - u_d + q| <= max |u| + |d| + max |q|.
         let u_max = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -424,7 +485,7 @@ impl LinearSystem for LinearRing {
         }
     }
 
-    fn outputs(&self, st: &IntegratorState) -> Outputs {
+    fn outputs(&self, st: &IntegratorState<RingInputs>) -> RingOutputs {
         let (u, v) = (&st.u[..], &st.v[..]);
         let bk = self.rayleigh.beta_k;
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
@@ -436,11 +497,11 @@ impl LinearSystem for LinearRing {
         };
         let q = &self.matrices.q_stationary;
         let contact_force = match self.contact {
-            Some(c) if st.mode == CLOSED => c.force(self.load, u, v, &st.inputs, &st.rates).max(0.0),
+            Some(c) if st.mode == CLOSED => c.force(self.load, u, v, st.inputs.road_z, st.rates.road_z).max(0.0),
             Some(_) => 0.0,
             None => self.load + st.inputs.base_fz,
         };
-        Outputs {
+        RingOutputs {
             hub_fx: hub(0),
             hub_fz: hub(1),
             base_u: q[0] + u[0],
@@ -477,7 +538,12 @@ impl LinearRing {
     /// rate forces, which act as impulses; see [`LinearSystem::velocity_impulse`]). Exact for
     /// Newmark, whose state acceleration is the physical one; for generalised-alpha, a is the
     /// algorithmic acceleration (second-order close).
-    pub fn hub_force_rate(&self, st: &IntegratorState, rates: &Inputs, rates2: &Inputs) -> [f64; 2] {
+    pub fn hub_force_rate(
+        &self,
+        st: &IntegratorState<RingInputs>,
+        rates: &RingInputs,
+        rates2: &RingInputs,
+    ) -> [f64; 2] {
         let bk = self.rayleigh.beta_k;
         let n = st.u.len();
         let mut a = st.a.clone();
@@ -497,7 +563,7 @@ impl LinearRing {
     /// The largest |u| or |w| of the deformation at any node (the vibration u without the rigid
     /// translation by the wheel-centre inputs; plus the stationary displacement if `total`), m,
     /// and the node.
-    pub fn deformation(&self, u: &[f64], inputs: &Inputs, total: bool) -> (f64, usize) {
+    pub fn deformation(&self, u: &[f64], inputs: &RingInputs, total: bool) -> (f64, usize) {
         let q = &self.matrices.q_stationary;
         let (tx, tz) = (&self.translation[0][..u.len()], &self.translation[1][..u.len()]);
         let (dx, dz) = (inputs.hub_x, inputs.hub_z);
@@ -522,7 +588,7 @@ impl LinearRing {
     /// u_d the rigid translation of the ring by the wheel-centre displacement (hubX, hubZ) (it
     /// leaves every spring, internal and pressure force unchanged: K u_d = f_hub), so that a ring
     /// carried along by its wheel centre has no energy. The contact spring is not included.
-    pub fn energy(&self, u: &[f64], v: &[f64], inputs: &Inputs) -> f64 {
+    pub fn energy(&self, u: &[f64], v: &[f64], inputs: &RingInputs) -> f64 {
         let kinetic: f64 = v.iter().zip(&self.m_diag).map(|(vi, m)| m * vi * vi).sum();
         let du: Vec<f64> = u
             .iter()

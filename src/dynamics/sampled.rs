@@ -31,7 +31,8 @@
 //! tyre on the quarter car goes unstable); both extrapolations keep it stable, the quadratic one
 //! with the smaller error (figures in the README).
 
-use crate::dynamics::{InputPath, Inputs};
+use super::integrator::InputPath;
+use super::system::Signals;
 use crate::error::{Error, Result};
 
 /// A given first derivative that moved the previous value onto the current one within this
@@ -90,50 +91,67 @@ impl Extrapolation {
     }
 }
 
-/// Time derivatives of the inputs given at a communication point, per component in the order
-/// of [`Inputs::to_array`] (`None`: not given).
-pub type Given = [Option<f64>; 6];
+/// Time derivatives of the inputs given at a communication point, one per signal in the order
+/// of [`Signals::NAMES`] (`None`: not given).
+pub type Given = [Option<f64>];
 
 /// The inputs' recent samples.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct InputSamples {
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputSamples<I: Signals> {
     /// The previous samples (time, values), most recent first; at most three (two that give
     /// intervals, and one that may stand a vanishing interval before the current sample).
-    past: Vec<(f64, Inputs)>,
-    /// The first derivatives given with the most recent sample (NaN where none was given).
-    past_d1: [f64; 6],
+    past: Vec<(f64, I)>,
+    /// The first derivatives given with the most recent sample (NaN where none was given), one
+    /// per signal.
+    past_d1: Vec<f64>,
 }
 
-impl InputSamples {
+impl<I: Signals> Default for InputSamples<I> {
+    /// No samples yet.
+    fn default() -> Self {
+        InputSamples { past: Vec::new(), past_d1: vec![f64::NAN; I::NAMES.len()] }
+    }
+}
+
+impl<I: Signals> InputSamples<I> {
+    /// The most samples kept.
+    pub const KEPT: usize = 3;
+
     /// The path over the step of h seconds from the sample `value` at time `t`, with the
-    /// derivatives `d1`, `d2` given there.
-    pub fn path(&self, t: f64, value: &Inputs, d1: &Given, d2: &Given, h: f64, how: Extrapolation) -> InputPath {
-        let x = value.to_array();
-        // Intervals back to the previous samples (only samples strictly in the past count; a
-        // sample a vanishing interval ago stands for this one, see `usable`).
-        let mut back = [None, None];
+    /// derivatives `d1`, `d2` given there (one entry per signal).
+    pub fn path(&self, t: f64, value: &I, d1: &Given, d2: &Given, h: f64, how: Extrapolation) -> InputPath<I> {
+        let n = I::NAMES.len();
+        assert!(d1.len() == n && d2.len() == n, "one derivative (or None) per input signal");
+        // Intervals back to the previous samples and their values, the first `known` of `back`
+        // (only samples strictly in the past count; a sample a vanishing interval ago stands for
+        // this one, see `usable`). Every entry is initialised: no branch reads an absent one.
+        let mut back = [(0.0, *value); 2];
+        let mut known = 0;
         let mut t_prev = t;
         for (slot, (tp, xp)) in back.iter_mut().zip(self.usable(t)) {
             if tp.partial_cmp(&t_prev) != Some(std::cmp::Ordering::Less) {
                 break;
             }
-            *slot = Some((t_prev - tp, xp.to_array()));
+            *slot = (t_prev - tp, *xp);
             t_prev = *tp;
+            known += 1;
         }
-        let mut c1 = [0.0; 6];
-        let mut c2 = [0.0; 6];
-        for k in 0..6 {
+        let [(h1, x1), (h2, x2)] = back;
+        let mut c1 = vec![0.0; n];
+        let mut c2 = vec![0.0; n];
+        for k in 0..n {
+            let x = value.get(k);
             if d1[k].is_some() || d2[k].is_some() {
                 c1[k] = d1[k].unwrap_or(0.0);
-                c2[k] = match (d2[k], d1[k], back[0]) {
-                    (Some(g), _, _) => g,
-                    (None, Some(g), Some((h1, x1))) if self.past_d1[k].is_finite() => {
-                        let g1 = self.past_d1[k];
+                c2[k] = match (d2[k], d1[k]) {
+                    (Some(g), _) => g,
+                    (None, Some(g)) if known >= 1 && self.past_d1[k].is_finite() => {
+                        let (g1, x1) = (self.past_d1[k], x1.get(k));
                         // A master interpolating between samples it knows (fmpy's input tables,
                         // a Gauss-Seidel master) gives the secant slope, which carried the
                         // previous value exactly onto this one: its line is the path.
-                        let miss = x1[k] + g1 * h1 - x[k];
-                        let round_off = 8.0 * f64::EPSILON * (x[k].abs() + x1[k].abs());
+                        let miss = x1 + g1 * h1 - x;
+                        let round_off = 8.0 * f64::EPSILON * (x.abs() + x1.abs());
                         if miss.abs() <= SECANT_MATCH * (g1 * h1).abs() + round_off {
                             0.0
                         } else {
@@ -144,11 +162,11 @@ impl InputSamples {
                 };
                 continue;
             }
-            match (how, back[0], back[1]) {
-                (Extrapolation::Quadratic, Some((h1, x1)), Some((h2, x2))) => {
+            match how {
+                Extrapolation::Quadratic if known == 2 => {
                     // Newton's form through (t - h1 - h2, t - h1, t): x + s tau + c tau (tau + h1) / 2.
-                    let slope = (x[k] - x1[k]) / h1;
-                    let curvature = 2.0 * (slope - (x1[k] - x2[k]) / h2) / (h1 + h2);
+                    let slope = (x - x1.get(k)) / h1;
+                    let curvature = 2.0 * (slope - (x1.get(k) - x2.get(k)) / h2) / (h1 + h2);
                     // (Steps equal to the last intervals up to a master clock's round-off
                     // count as equal.)
                     if h <= h1.min(h2) * (1.0 + 1e-9) {
@@ -161,8 +179,8 @@ impl InputSamples {
                         c1[k] = (slope * tau + 0.5 * curvature * tau * (tau + h1)) / h;
                     }
                 }
-                (Extrapolation::Linear | Extrapolation::Quadratic, Some((h1, x1)), _) => {
-                    c1[k] = (x[k] - x1[k]) / h1 * h.min(h1) / h;
+                Extrapolation::Linear | Extrapolation::Quadratic if known >= 1 => {
+                    c1[k] = (x - x1.get(k)) / h1 * h.min(h1) / h;
                 }
                 _ => {}
             }
@@ -170,7 +188,7 @@ impl InputSamples {
                 (c1[k], c2[k]) = (0.0, 0.0);
             }
         }
-        InputPath { value: *value, d1: Inputs::from_array(c1), d2: Inputs::from_array(c2) }
+        InputPath { value: *value, d1: I::from_fn(|k| c1[k]), d2: I::from_fn(|k| c2[k]) }
     }
 
     /// The interval from the most recent sample to `t`, if there is one before `t`.
@@ -183,7 +201,7 @@ impl InputSamples {
     /// (a master's clock ending with a step of 1e-14 s): the current sample then takes its
     /// place, so that the extrapolation keeps its interval instead of shrinking to the
     /// vanishing one.
-    fn usable(&self, t: f64) -> &[(f64, Inputs)] {
+    fn usable(&self, t: f64) -> &[(f64, I)] {
         match self.past.as_slice() {
             [(t1, _), (t2, _), ..] if t - t1 < VANISHING * (t1 - t2) => &self.past[1..],
             all => all,
@@ -192,41 +210,46 @@ impl InputSamples {
 
     /// Records the sample at `t` (after the step from it succeeded); it replaces the most
     /// recent one if that is a vanishing interval ago (see `usable`).
-    pub fn record(&mut self, t: f64, value: &Inputs, d1: &Given) {
+    pub fn record(&mut self, t: f64, value: &I, d1: &Given) {
+        assert_eq!(d1.len(), I::NAMES.len(), "one derivative (or None) per input signal");
         if self.usable(t).len() < self.past.len() {
             self.past.remove(0);
         }
         self.past.insert(0, (t, *value));
-        self.past.truncate(3);
-        self.past_d1 = std::array::from_fn(|k| d1[k].unwrap_or(f64::NAN));
+        self.past.truncate(Self::KEPT);
+        self.past_d1.clear();
+        self.past_d1.extend(d1.iter().map(|g| g.unwrap_or(f64::NAN)));
     }
 
-    /// Appends the samples as little-endian bytes (bit patterns preserved).
-    pub fn encode(&self, out: &mut Vec<u8>) {
-        out.push(self.past.len() as u8);
-        for (t, x) in &self.past {
-            for v in std::iter::once(*t).chain(x.to_array()) {
-                out.extend_from_slice(&v.to_bits().to_le_bytes());
-            }
-        }
-        for v in self.past_d1 {
-            out.extend_from_slice(&v.to_bits().to_le_bytes());
-        }
+    /// The previous samples (time, values), most recent first (at most three).
+    pub fn past(&self) -> &[(f64, I)] {
+        &self.past
     }
 
-    /// The inverse of [`InputSamples::encode`]: the samples and the number of bytes read.
-    pub fn decode(bytes: &[u8]) -> Result<(Self, usize)> {
-        let bad = || Error::Invalid("input samples truncated or malformed".into());
-        let n = *bytes.first().ok_or_else(bad)? as usize;
-        if n > 3 {
-            return Err(Error::Invalid(format!("input samples: {n} saved, at most 3 expected")));
+    /// The first derivatives given with the most recent sample, one per signal (NaN where none
+    /// was given, and before the first sample).
+    pub fn past_derivatives(&self) -> &[f64] {
+        &self.past_d1
+    }
+
+    /// The samples from [`InputSamples::past`] and [`InputSamples::past_derivatives`] (to
+    /// restore a saved state): at most three samples, one derivative per signal.
+    pub fn from_parts(past: Vec<(f64, I)>, past_derivatives: Vec<f64>) -> Result<Self> {
+        if past.len() > Self::KEPT {
+            return Err(Error::Invalid(format!(
+                "input samples: {} saved, at most {} expected",
+                past.len(),
+                Self::KEPT
+            )));
         }
-        let len = 1 + 8 * (7 * n + 6);
-        let body = bytes.get(1..len).ok_or_else(bad)?;
-        let f = |i: usize| f64::from_bits(u64::from_le_bytes(body[8 * i..8 * i + 8].try_into().expect("8 bytes")));
-        let past = (0..n).map(|j| (f(7 * j), Inputs::from_array(std::array::from_fn(|k| f(7 * j + 1 + k))))).collect();
-        let past_d1 = std::array::from_fn(|k| f(7 * n + k));
-        Ok((InputSamples { past, past_d1 }, len))
+        if past_derivatives.len() != I::NAMES.len() {
+            return Err(Error::Invalid(format!(
+                "input samples: {} derivatives saved, {} expected (one per input signal)",
+                past_derivatives.len(),
+                I::NAMES.len()
+            )));
+        }
+        Ok(InputSamples { past, past_d1: past_derivatives })
     }
 }
 
@@ -234,11 +257,13 @@ impl InputSamples {
 mod tests {
     use super::*;
 
-    fn z(v: f64) -> Inputs {
-        Inputs { base_fz: v, ..Inputs::default() }
+    use crate::dynamics::RingInputs;
+
+    fn z(v: f64) -> RingInputs {
+        RingInputs { base_fz: v, ..RingInputs::default() }
     }
 
-    const NONE: Given = [None; 6];
+    const NONE: [Option<f64>; 5] = [None; 5];
 
     /// The extrapolations reproduce the polynomials they are exact for: a constant (hold), a
     /// line (linear), a parabola (quadratic).
@@ -363,18 +388,22 @@ mod tests {
     }
 
     #[test]
-    fn encoding_round_trips() {
+    fn parts_round_trip() {
         let mut s = InputSamples::default();
         let mut d1 = NONE;
         d1[3] = Some(-0.25);
         s.record(0.5, &z(1.5), &d1);
-        s.record(0.75, &Inputs::from_array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]), &d1);
-        let mut b = Vec::new();
-        s.encode(&mut b);
-        let (back, used) = InputSamples::decode(&b).unwrap();
-        assert_eq!(used, b.len());
+        s.record(0.75, &RingInputs::from_fn(|k| (k + 1) as f64), &d1);
+        let back = InputSamples::from_parts(s.past().to_vec(), s.past_derivatives().to_vec()).unwrap();
         assert_eq!(back.past, s.past);
-        assert_eq!(back.past_d1.map(f64::to_bits), s.past_d1.map(f64::to_bits));
-        assert!(InputSamples::decode(&b[..b.len() - 1]).is_err());
+        assert_eq!(
+            back.past_d1.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+            s.past_d1.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+        );
+        let four = vec![(0.0, z(0.0)); 4];
+        assert!(
+            InputSamples::from_parts(four, s.past_derivatives().to_vec()).unwrap_err().to_string().contains("4 saved")
+        );
+        assert!(InputSamples::<RingInputs>::from_parts(Vec::new(), vec![0.0; 6]).is_err());
     }
 }

@@ -16,7 +16,7 @@ use faer::sparse::linalg::lu::SymbolicLu;
 
 use crate::error::Result;
 use crate::sparse::{BlockCyclic, CscMat, DOF, symbolic_lu};
-pub use params::RingParams;
+pub use params::{ParamSpec, RingParams, spec};
 pub use scheme::Scheme;
 use scheme::{Coeffs, collocated_node, collocated_node_jac, staggered_element, staggered_element_jac};
 

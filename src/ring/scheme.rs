@@ -15,7 +15,7 @@
 //!   thin ring (shear constraint) and is kept so that users can reproduce the paper.
 #![allow(non_snake_case)]
 
-use crate::ad::{Dual, Real};
+use crate::ad::{Dual, Real, value_and_jacobian};
 use crate::ring::params::RingParams;
 
 /// The discretisation scheme.
@@ -213,25 +213,11 @@ pub(crate) fn collocated_node<T: Real>(k: &Coeffs, qm: [T; 3], q0: [T; 3], qp: [
 /// Staggered mid-point residual and its 6x6 Jacobian `jac[row][col]` (exact, forward-mode AD).
 pub(crate) fn staggered_element_jac(k: &Coeffs, ql: [f64; 3], qr: [f64; 3]) -> ([f64; 6], [[f64; 6]; 6]) {
     let x = Dual::<6>::seed([ql[0], ql[1], ql[2], qr[0], qr[1], qr[2]]);
-    let out = staggered_element(k, [x[0], x[1], x[2]], [x[3], x[4], x[5]]);
-    let mut r = [0.0; 6];
-    let mut j = [[0.0; 6]; 6];
-    for (row, o) in out.iter().enumerate() {
-        r[row] = o.v;
-        j[row] = o.d;
-    }
-    (r, j)
+    value_and_jacobian(staggered_element(k, [x[0], x[1], x[2]], [x[3], x[4], x[5]]))
 }
 
 /// Collocated nodal residual and its 3x9 Jacobian (columns: nodes i-1, i, i+1).
 pub(crate) fn collocated_node_jac(k: &Coeffs, qm: [f64; 3], q0: [f64; 3], qp: [f64; 3]) -> ([f64; 3], [[f64; 9]; 3]) {
     let x = Dual::<9>::seed([qm[0], qm[1], qm[2], q0[0], q0[1], q0[2], qp[0], qp[1], qp[2]]);
-    let out = collocated_node(k, [x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]);
-    let mut r = [0.0; 3];
-    let mut j = [[0.0; 9]; 3];
-    for (row, o) in out.iter().enumerate() {
-        r[row] = o.v;
-        j[row] = o.d;
-    }
-    (r, j)
+    value_and_jacobian(collocated_node(k, [x[0], x[1], x[2]], [x[3], x[4], x[5]], [x[6], x[7], x[8]]))
 }

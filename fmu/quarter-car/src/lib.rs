@@ -1,6 +1,6 @@
 //! The QuarterCar FMU model: a sprung and an unsprung mass on a suspension spring and damper,
 //! driven by the tyre's force on the wheel centre. A co-simulation partner for RingTire, built on
-//! the same FMI layer (`fmi2-cs`); the dynamics are `ringtire::dynamics::QuarterCar`.
+//! the same FMI layer (`fmi2-cs`); the dynamics are `ringtire_vehicle::QuarterCar`.
 
 pub mod documentation;
 mod model;

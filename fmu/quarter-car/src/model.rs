@@ -2,10 +2,10 @@
 
 use std::sync::Arc;
 
+use fmi2_cs::codec::{restore_running, save_running};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Store};
-use ringtire::dynamics::{
-    Extrapolation, Given, InputSamples, Inputs, Integrator, IntegratorState, Method, QuarterCar, QuarterCarParams,
-};
+use ringtire::dynamics::{Extrapolation, InputSamples, Integrator, Method};
+use ringtire_vehicle::{QuarterCar, QuarterCarInputs, QuarterCarParams};
 
 use crate::variables::{DESCRIPTION, integer as i, real as r};
 
@@ -13,15 +13,13 @@ fn params(v: &Store) -> QuarterCarParams {
     QuarterCarParams { ms: v.real(r::MS), mu: v.real(r::MU), ks: v.real(r::KS), cs: v.real(r::CS), g: v.real(r::G) }
 }
 
-fn inputs(v: &Store) -> Inputs {
-    Inputs { hub_force_z: v.real(r::HUB_FZ), ..Inputs::default() }
+fn inputs(v: &Store) -> QuarterCarInputs {
+    QuarterCarInputs { hub_fz: v.real(r::HUB_FZ) }
 }
 
-/// The derivatives of hubFz (component 5 of [`Inputs::to_array`]) set for the next step.
-fn given(v: &Store, order: usize) -> Given {
-    let mut g = [None; 6];
-    g[5] = v.real_derivative(r::HUB_FZ, order);
-    g
+/// The derivatives of hubFz set for the next step.
+fn given(v: &Store, order: usize) -> [Option<f64>; 1] {
+    [v.real_derivative(r::HUB_FZ, order)]
 }
 
 fn extrapolation(v: &Store) -> Result<Extrapolation, ModelError> {
@@ -37,7 +35,7 @@ fn error(e: ringtire::Error) -> ModelError {
 pub struct QuarterCarModel {
     integrator: Option<Integrator<QuarterCar>>,
     /// The input at the previous communication points (for the extrapolation).
-    samples: InputSamples,
+    samples: InputSamples<QuarterCarInputs>,
 }
 
 impl QuarterCarModel {
@@ -99,10 +97,7 @@ impl Model for QuarterCarModel {
 
     /// First derivatives of the displacements: the velocities.
     fn output_derivative(&self, _v: &Store, vr: u32, _order: u32, _ctx: &mut Context<'_>) -> Result<f64, ModelError> {
-        let it = self
-            .integrator
-            .as_ref()
-            .ok_or_else(|| ModelError::error("output derivatives are available after fmi2ExitInitializationMode"))?;
+        let it = dynamics_fmu::running(&self.integrator, "output derivatives")?;
         let st = it.state();
         match vr {
             r::HUB_Z => Ok(st.v[1]),
@@ -114,35 +109,19 @@ impl Model for QuarterCarModel {
         }
     }
 
-    const STATE_VERSION: u32 = 2;
+    /// 3: one input, hubFz (version 2 kept a slot for every system's six).
+    const STATE_VERSION: u32 = 3;
 
     fn save_state(&self, out: &mut Vec<u8>) {
-        match &self.integrator {
-            None => out.push(0),
-            Some(it) => {
-                out.push(1);
-                it.state().encode(out);
-                self.samples.encode(out);
-            }
-        }
+        save_running(out, self.integrator.as_ref(), |w, it| dynamics_fmu::save(w, it, &self.samples));
     }
 
     fn restore_state(v: &Store, bytes: &[u8], _ctx: &mut Context<'_>) -> Result<Self, ModelError> {
-        let bad = |what: String| ModelError::error(format!("QuarterCar state payload: {what}"));
-        match bytes.split_first() {
-            Some((0, [])) => Ok(QuarterCarModel::default()),
-            Some((1, bytes)) => {
-                let (state, used) = IntegratorState::decode_prefix(bytes, 2).map_err(|e| bad(e.to_string()))?;
-                let (samples, n) = InputSamples::decode(&bytes[used..]).map_err(|e| bad(e.to_string()))?;
-                if used + n != bytes.len() {
-                    return Err(bad(format!("{} trailing bytes", bytes.len() - used - n)));
-                }
-                let mut it = Self::start(v, state.time)?;
-                it.restore(&state).map_err(error)?;
-                Ok(QuarterCarModel { integrator: Some(it), samples })
-            }
-            Some((f, _)) => Err(bad(format!("unknown flag {f} or trailing bytes"))),
-            None => Err(bad("empty".into())),
-        }
+        restore_running(bytes, |r| {
+            // (The time, with the rest of the state, is the saved one.)
+            let mut it = Self::start(v, 0.0)?;
+            let samples = dynamics_fmu::restore(r, &mut it)?;
+            Ok(QuarterCarModel { integrator: Some(it), samples })
+        })
     }
 }

@@ -1,11 +1,14 @@
 //! The QuarterCar variable table: the one source of truth for its model description.
 
+use dynamics_fmu::{fixed, parameter};
 use fmi2_cs::si::{types, unit};
 use fmi2_cs::{
     Causality as C, CoSimulationCapabilities, DefaultExperiment, ModelDescription, ScalarVariable as Var,
     TypeDefinition, UnitDefinition, Variability as V,
 };
 use ringtire::dynamics::Extrapolation;
+use ringtire_vehicle::QuarterCarParams;
+use ringtire_vehicle::quarter_car::spec as qc;
 
 /// Real value references.
 pub mod real {
@@ -37,20 +40,15 @@ static TYPES: &[TypeDefinition] =
 static UNITS: &[UnitDefinition] =
     &[unit::KG, unit::N_PER_M, unit::N_S_PER_M, unit::M_PER_S2, unit::S, unit::N, unit::M];
 
-/// A fixed Real parameter of declared type `ty` (which carries the unit).
-const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {
-    Var::real(name, vr, C::Parameter, V::Fixed).declared_type(ty).start(start).min(min).max(max)
-}
-
 static MASSES_AND_GRAVITY: [u32; 3] = [r::MS, r::MU, r::G];
 
 static VARIABLES: &[Var] = &[
-    param("ms", r::MS, "Mass", 210.0, 1e-3, 1e6).description("Sprung mass (body share of this corner)"),
-    param("mu", r::MU, "Mass", 40.0, 1e-3, 1e6).description("Unsprung mass (wheel and axle, without the tyre ring)"),
-    param("ks", r::KS, "Stiffness", 16000.0, 0.0, 1e9).description("Suspension stiffness"),
-    param("cs", r::CS, "Damping", 1000.0, 0.0, 1e8).description("Suspension damping"),
-    param("g", r::G, "Acceleration", 9.81, 0.0, 100.0).description("Gravity"),
-    param("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
+    parameter(&qc::MS, r::MS, "Mass"),
+    parameter(&qc::MU, r::MU, "Mass"),
+    parameter(&qc::KS, r::KS, "Stiffness"),
+    parameter(&qc::CS, r::CS, "Damping"),
+    parameter(&qc::G, r::G, "Acceleration"),
+    fixed("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
     Var::integer("inputExtrapolation", i::INPUT_EXTRAPOLATION, C::Parameter, V::Fixed)
         .start_integer(Extrapolation::DEFAULT_CODE)
@@ -61,7 +59,7 @@ static VARIABLES: &[Var] = &[
     // the derivatives set with fmi2SetRealInputDerivatives, or inputExtrapolation.
     Var::real("hubFz", r::HUB_FZ, C::Input, V::Continuous)
         .declared_type("Force")
-        .start(2452.5)
+        .start(QuarterCarParams::DEFAULT.static_hub_force())
         .description("Vertical force of the tyre on the wheel centre (up); (ms + mu) g at static equilibrium"),
     Var::real("hubZ", r::HUB_Z, C::Output, V::Continuous)
         .declared_type("Length")

@@ -25,13 +25,12 @@
 
 use std::ffi::CString;
 
-use fmi2_cs::types::{fmi2CoSimulation, fmi2FMUstate};
+use fmi2_cs::types::{fmi2CoSimulation, fmi2FMUstate, fmi2LastSuccessfulTime};
 use fmi2_cs::{BaseType, VarType};
 use ringtire_fmu::DESCRIPTION;
 use ringtire_fmu::variables::{integer as vi, real as vr};
 
-use crate::importer::{InstantiateArgs, Message};
-use crate::{Instance, Status};
+use crate::{Instance, Message, RINGTIRE, Status};
 
 /// Hostile and typical Real values.
 const REALS: [f64; 32] = [
@@ -45,7 +44,7 @@ const REALS: [f64; 32] = [
     0.5,
     0.3,
     100.0,
-    2452.5,
+    ringtire::spec::LOAD.default,
     1e4,
     -1e4,
     1e7,
@@ -239,7 +238,7 @@ impl Harness<'_> {
         self.slots[k] = None;
         self.counter += 1;
         let name = format!("fuzz{}", self.counter);
-        let mut args = InstantiateArgs::ringtire(&name);
+        let mut args = RINGTIRE.args(&name);
         let tag = self.r.u8();
         // Mostly valid; sometimes one argument wrong.
         match tag % 16 {
@@ -259,7 +258,7 @@ impl Harness<'_> {
             5 => true,
             t => t >= 7,
         };
-        match Instance::instantiate_raw(&args) {
+        match RINGTIRE.instantiate_raw(&args) {
             Ok(inst) => {
                 assert!(valid, "instantiated with {args:?}");
                 self.stats.instances += 1;
@@ -381,8 +380,7 @@ impl Harness<'_> {
             }),
             13 => ("fmi2DoStep", {
                 if slot.time.is_nan() {
-                    let mut t = 0.0;
-                    let s = slot.inst.last_successful_time(&mut t);
+                    let (s, t) = slot.inst.real_status(fmi2LastSuccessfulTime);
                     check("fmi2GetRealStatus", &name, s, &slot.inst.take_messages());
                     slot.time = if s <= Status::Warning { t } else { 0.0 };
                 }
@@ -478,7 +476,9 @@ impl Harness<'_> {
             22 => ("fmi2*RealInputDerivatives", {
                 let n = self.r.count();
                 let vrs = self.vrs(BaseType::Real, n);
-                slot.inst.input_output_derivatives(&vrs).into_iter().max().expect("two")
+                let (order, mut values) = (vec![1; n], vec![0.0; n]);
+                let set = slot.inst.set_real_input_derivatives(&vrs, &order, &values);
+                set.max(slot.inst.get_real_output_derivatives(&vrs, &order, &mut values))
             }),
             23 => ("fmi2CancelStep", slot.inst.cancel_step()),
             _ => ("Recover", {
@@ -572,7 +572,7 @@ pub fn run(data: &[u8]) -> Stats {
             0..=2 => h.instantiate(k),
             3 => h.slots[k] = None,
             4 => {
-                for (what, s) in crate::importer::call_everything_with_a_null_component() {
+                for (what, s) in RINGTIRE.functions.call_everything_with_a_null_component() {
                     assert_eq!(s, Status::Error, "{what} with a NULL component");
                 }
                 h.stats.null_component_rounds += 1;

@@ -1,32 +1,40 @@
 //! Evidence that the RingTire FMU survives what a simulator (or a careless user) can do to it.
 //!
-//! - [`importer`]: an in-process FMI 2.0 importer over the very `fmi2*` functions that
-//!   `RingTire.so` exports, with a printf-style C logger that records every message;
+//! - [`RINGTIRE`]: the FMU as the in-process importer (`fmi2-importer`) sees it: the very
+//!   `fmi2*` functions that `RingTire.so` exports (linked here as the `ringtire-cdylib` rlib, so
+//!   the code under test is exactly the exported code), with the printf-style C logger that
+//!   records every message;
 //! - [`fuzz`]: the libFuzzer harness (`fuzz/`, `cargo fuzz run fmi_calls`), which decodes bytes
 //!   into sequences of FMI calls with arbitrary arguments and checks the FMU's promises after
 //!   each call; its corpus and every crash it found are replayed by `tests/fuzz_corpus.rs`;
 //! - the tests in `tests/`: threads, bad parameters, corrupt states, numerical faults, memory
 //!   (a C driver under valgrind) and long runs; `src/bin/long_run.rs` is the 10^6-step run.
 //!
-//! The physics and the FMI layer know nothing of this crate. `unsafe` is confined to the C
-//! boundary: the importer's calls into the exported functions and one `mallinfo2` call.
+//! The physics and the FMI layer know nothing of this crate. Its only `unsafe` code is one
+//! `mallinfo2` call; the importer's side of the C boundary is `fmi2-importer`'s.
 #![deny(unsafe_code)]
 
 pub mod fuzz;
-#[allow(unsafe_code)]
-pub mod importer;
 pub mod long_run;
 
-pub use importer::{Instance, Message, Status};
+use std::sync::LazyLock;
+
+pub use fmi2_importer::{Fmu, Instance, InstantiateArgs, Logger, Message, Status};
 use ringtire_fmu::variables::{integer as i, real as r};
 
+/// The RingTire FMU linked into this crate: its exported functions, its GUID, and the
+/// printf-style C logger for every instance.
+pub static RINGTIRE: LazyLock<Fmu> = LazyLock::new(|| {
+    Fmu::new(fmi2_importer::linked!(ringtire_cdylib), ringtire_fmu::DESCRIPTION.guid(), Logger::Printf)
+});
+
 /// The vehicle load of the default experiment (start value of `load`), N.
-pub const DEFAULT_LOAD: f64 = 2452.5;
+pub const DEFAULT_LOAD: f64 = ringtire::spec::LOAD.default;
 
 /// Instantiates, sets `reals` and `integers` in Initialization Mode and initialises: the
 /// instance in Step Complete, or the failing status and the log.
 pub fn initialised(name: &str, reals: &[(u32, f64)], integers: &[(u32, i32)]) -> Result<Instance, (Status, String)> {
-    let mut inst = Instance::new(name, false).map_err(|m| (Status::Error, format!("{m:?}")))?;
+    let mut inst = RINGTIRE.instantiate(name, false).map_err(|m| (Status::Error, format!("{m:?}")))?;
     let steps: [&dyn Fn(&mut Instance) -> Status; 2] =
         [&|i| i.setup_experiment(None, 0.0, None), &|i| i.enter_initialization_mode()];
     for step in steps {

@@ -5,6 +5,7 @@
 //! drifting stationary state, step counting, communication-point tolerance over 10^6 steps)
 //! shows up as a difference; heap use is sampled to show that nothing accumulates either.
 
+use fmi2_cs::types::fmi2LastSuccessfulTime;
 use ringtire_fmu::variables::real as r;
 
 use crate::{DEFAULT_LOAD, Instance, Status, initialised};
@@ -36,7 +37,7 @@ pub fn heap_in_use() -> usize {
 /// Runs `steps` steps of the default experiment (see the module documentation).
 pub fn run(steps: usize) -> LongRun {
     const H: f64 = 1e-4;
-    let mut inst: Instance = initialised("long-run", &[], &[]).unwrap_or_else(|(s, log)| panic!("{s:?}: {log}"));
+    let inst: Instance = initialised("long-run", &[], &[]).unwrap_or_else(|(s, log)| panic!("{s:?}: {log}"));
     let mut heap = Vec::with_capacity(16);
     let (mut drift, mut peak, mut energy) = (0.0f64, 0.0f64, f64::NAN);
     let tenth = (steps / 10).max(1);
@@ -63,7 +64,7 @@ pub fn run(steps: usize) -> LongRun {
             heap.push(heap_in_use());
         }
     }
-    let mut end_time = 0.0;
-    assert_eq!(inst.last_successful_time(&mut end_time), Status::Ok);
+    let (s, end_time) = inst.real_status(fmi2LastSuccessfulTime);
+    assert_eq!(s, Status::Ok);
     LongRun { steps, hub_force_drift: drift, final_energy: energy, forced_peak: peak, heap_in_use: heap, end_time }
 }

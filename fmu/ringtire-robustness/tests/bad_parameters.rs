@@ -6,7 +6,7 @@
 use fmi2_cs::VarType;
 use ringtire_fmu::DESCRIPTION;
 use ringtire_fmu::variables::{boolean as b, integer as i, real as r};
-use ringtire_robustness::{Instance, Status};
+use ringtire_robustness::{Instance, RINGTIRE, Status};
 
 /// Where a value must be refused.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,7 +60,7 @@ const INTEGERS: &[(&str, u32, &[i32])] = &[
 const FAST: (u32, i32) = (i::NODES, 32);
 
 fn ready(name: &str, integers: &[(u32, i32)]) -> Instance {
-    let mut inst = Instance::new(name, false).expect("instantiate");
+    let inst = RINGTIRE.instantiate(name, false).expect("instantiate");
     assert_eq!(inst.setup_experiment(None, 0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     for &(vr, x) in [FAST].iter().chain(integers) {
@@ -165,7 +165,7 @@ fn every_integer_parameter_outside_its_range() {
 #[test]
 fn boolean_parameter_takes_any_int_as_c_does() {
     for x in [2, -1, i32::MAX, i32::MIN] {
-        let mut inst = ready("bool", &[]);
+        let inst = ready("bool", &[]);
         assert_eq!(inst.set_boolean(&[b::NONLINEAR], &[x]), Status::Ok);
         let (s, v) = inst.get_boolean(&[b::NONLINEAR]);
         assert_eq!((s, v[0]), (Status::Ok, 1), "nonlinear = {x} reads back as fmi2True");

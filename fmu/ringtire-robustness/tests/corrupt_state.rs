@@ -37,7 +37,8 @@ fn fixture() -> Fixture {
     drive(&mut inst, 1, 0.0, H, 200);
     let mut saved = std::ptr::null_mut();
     assert_eq!(inst.get_fmu_state(Some(&mut saved)), Status::Ok);
-    let blob = inst.serialize(&saved).expect("serialise");
+    let (s, blob) = inst.serialize(&saved);
+    assert!(s <= Status::Warning, "serialise: {s:?}");
     let continuation = drive(&mut inst, 1, 200.0 * H, H, 60);
     assert_eq!(inst.set_fmu_state(&saved), Status::Ok);
     Fixture { inst, blob, saved, continuation }

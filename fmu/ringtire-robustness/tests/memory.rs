@@ -9,22 +9,16 @@
 //!
 //! Build the FMU first: `cargo run -p fmu-build --release` (scripts/test does).
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn shipped_so(dir: &Path) -> PathBuf {
     let fmu = fmu_build::target_dir().join("fmu").join("RingTire.fmu");
     assert!(fmu.is_file(), "{} not found: run `cargo run -p fmu-build --release` first", fmu.display());
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).expect("open the FMU")).expect("a zip");
-    let mut so = Vec::new();
-    zip.by_name("binaries/linux64/RingTire.so").expect("the Linux binary").read_to_end(&mut so).expect("read");
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml").expect("the description").read_to_string(&mut xml).expect("read");
+    let unpacked = fmi2_importer::unpack(&fmu, &dir.join("RingTire")).expect("unpack the FMU");
+    let xml = unpacked.model_description;
     assert!(xml.contains(&ringtire_fmu::DESCRIPTION.guid()), "{} is stale: rebuild it with fmu-build", fmu.display());
-    let path = dir.join("RingTire.so");
-    std::fs::write(&path, so).expect("write the .so");
-    path
+    unpacked.library
 }
 
 fn driver(dir: &Path) -> PathBuf {

@@ -6,12 +6,12 @@
 
 use fmi2_cs::types::fmi2FMUstate;
 use ringtire_fmu::variables::{integer as i, real as r};
-use ringtire_robustness::{Instance, OUTPUTS, Status, initialised};
+use ringtire_robustness::{Instance, OUTPUTS, RINGTIRE, Status, initialised};
 
 const H: f64 = 1e-4;
 
 fn ready(reals: &[(u32, f64)]) -> Instance {
-    let mut inst = Instance::new("faults", true).expect("instantiate");
+    let inst = RINGTIRE.instantiate("faults", true).expect("instantiate");
     assert_eq!(inst.setup_experiment(None, 0.0, None), Status::Ok);
     assert_eq!(inst.enter_initialization_mode(), Status::Ok);
     assert_eq!(inst.set_integer(&[i::NODES], &[48]), Status::Ok);

@@ -6,7 +6,7 @@
 use std::thread;
 
 use ringtire_fmu::variables::{integer as i, real as r};
-use ringtire_robustness::{Instance, drive, initialised};
+use ringtire_robustness::{Instance, RINGTIRE, drive, initialised};
 
 const INSTANCES: usize = 8;
 const STEPS: usize = 1500;
@@ -30,8 +30,11 @@ fn run(k: usize) -> Vec<[u64; 6]> {
         assert_eq!(inst.get_fmu_state(Some(&mut s)), ringtire_robustness::Status::Ok);
         s
     };
-    let bytes = inst.serialize(&state).expect("serialise");
-    let restored = inst.deserialize(&bytes).expect("deserialise");
+    let (s, bytes) = inst.serialize(&state);
+    assert!(s <= ringtire_robustness::Status::Warning, "serialise: {s:?}");
+    let mut restored = std::ptr::null_mut();
+    let s = inst.deserialize(&bytes, &mut restored);
+    assert!(s <= ringtire_robustness::Status::Warning, "deserialise: {s:?}");
     assert_eq!(inst.set_fmu_state(&restored), ringtire_robustness::Status::Ok);
     out.extend(drive(&mut inst, k, (STEPS / 2) as f64 * H, H, STEPS / 2));
     out
@@ -70,7 +73,7 @@ fn instantiating_and_freeing_while_other_threads_step() {
                     for n in 0..40 {
                         let name = format!("churn{t}-{n}");
                         if n % 2 == 0 {
-                            let mut inst = Instance::new(&name, n % 4 == 0).expect("instantiate");
+                            let inst = RINGTIRE.instantiate(&name, n % 4 == 0).expect("instantiate");
                             assert_eq!(inst.reset(), ringtire_robustness::Status::Ok);
                         } else {
                             let reals = [(r::LOAD, 1000.0 + 10.0 * n as f64)];

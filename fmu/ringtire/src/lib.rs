@@ -21,40 +21,34 @@ mod tests {
         DESCRIPTION.validate().unwrap();
     }
 
-    /// The table's start values are the physics defaults, and its bounds are the physics
-    /// validation's (the FMU layer checks min/max on set; the physics checks the rest, such as
-    /// thickness <= R/2, at initialisation).
+    /// Every parameter of the physics' table is a variable of the FMU with the table's facts,
+    /// and its declared type carries the table's unit (the FMU layer checks min/max on set; the
+    /// physics checks the rest, such as thickness <= R/2, at initialisation).
     #[test]
-    fn table_bounds_agree_with_the_physics_validation() {
-        let defaults = RingParams::paper_load_case();
-        let set = |p: &mut RingParams, name: &str, x: f64| match name {
-            "E" => p.E = x,
-            "rho" => p.rho = x,
-            "R" => p.R = x,
-            "nu" => p.nu = x,
-            "pressure" => p.p = x,
-            "Omega" => p.Omega = x,
-            "load" => p.F = x,
-            "kR" => p.kR = x,
-            "kTheta" => p.ktheta = x,
-            "width" => p.b = x,
-            _ => unreachable!(),
-        };
-        for name in ["E", "rho", "R", "nu", "pressure", "Omega", "load", "kR", "kTheta", "width"] {
-            let v = DESCRIPTION.variable_by_name(name).unwrap();
-            let VarType::Real { start, .. } = v.kind else { panic!("{name} is not Real") };
-            let (lo, hi) = DESCRIPTION.effective_real_bounds(v);
-            let (lo, hi, start) = (lo.unwrap(), hi.unwrap(), start.unwrap());
-            let mut p = defaults;
-            set(&mut p, name, start);
-            assert_eq!(p, defaults, "start value of {name} is the physics default");
-            set(&mut p, name, hi);
-            p.validate().unwrap_or_else(|e| panic!("{name} at its table maximum: {e}"));
-            set(&mut p, name, hi * (1.0 + 1e-9) + 1e-300);
-            assert_eq!(p.validate().unwrap_err().name, name, "{name} above the table maximum");
-            let mut p = defaults;
-            set(&mut p, name, lo - 1e-9 * lo.abs().max(1.0));
-            assert_eq!(p.validate().unwrap_err().name, name, "{name} below the table minimum");
+    fn the_physics_table_is_the_fmus_parameters() {
+        use ringtire::spec;
+        let damping_and_contact = [&spec::ALPHA_M, &spec::BETA_K, &spec::K_CONTACT, &spec::C_CONTACT];
+        for s in RingParams::SPECS.into_iter().chain(damping_and_contact) {
+            let v = DESCRIPTION.variable_by_name(s.name).unwrap_or_else(|| panic!("no FMU variable {}", s.name));
+            assert_eq!(v.description, Some(s.description), "{}", s.name);
+            match v.kind {
+                VarType::Real { start, declared_type, unit, .. } => {
+                    assert!(!s.integer, "{}", s.name);
+                    let (lo, hi) = DESCRIPTION.effective_real_bounds(v);
+                    assert_eq!((start, lo, hi), (Some(s.default), Some(s.min), Some(s.max)), "{}", s.name);
+                    let ty = declared_type.and_then(|t| DESCRIPTION.type_definition(t));
+                    let unit = unit.or(ty.and_then(|t| t.unit));
+                    let unit = unit.unwrap_or_else(|| panic!("{} has no unit", s.name));
+                    assert_eq!(unit, if s.unit.is_empty() { "1" } else { s.unit }, "{}", s.name);
+                }
+                VarType::Integer { start, min, max } => {
+                    assert!(s.integer, "{}", s.name);
+                    let f = |x: Option<i32>| x.map(f64::from);
+                    assert_eq!((f(start), f(min), f(max)), (Some(s.default), Some(s.min), Some(s.max)), "{}", s.name);
+                }
+                _ => panic!("{} is neither Real nor Integer", s.name),
+            }
         }
+        assert_eq!(RingParams::default(), RingParams::paper_load_case());
     }
 }

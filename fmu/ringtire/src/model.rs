@@ -3,10 +3,11 @@
 
 use std::sync::Arc;
 
+use fmi2_cs::codec::{restore_running, save_running};
 use fmi2_cs::{Context, Model, ModelDescription, ModelError, Status, Store};
 use ringtire::dynamics::{
-    Contact, Extrapolation, Given, InputPath, InputSamples, Inputs, Integrator, IntegratorState, LinearRing,
-    LinearSystem, Method, Outputs, Rayleigh,
+    Contact, Extrapolation, InputPath, InputSamples, Integrator, LinearRing, Method, Rayleigh, RingInputs, RingOutputs,
+    Signals,
 };
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
 
@@ -81,25 +82,16 @@ fn settings(v: &Store) -> Result<Settings, ModelError> {
     })
 }
 
-fn inputs(v: &Store) -> Inputs {
-    Inputs {
-        base_fx: v.real(r::BASE_FX),
-        base_fz: v.real(r::BASE_FZ),
-        hub_x: v.real(r::HUB_X),
-        hub_z: v.real(r::HUB_Z),
-        road_z: v.real(r::ROAD_Z),
-        ..Inputs::default()
-    }
+/// The input value references in the order of the ring's signals ([`Signals::NAMES`]).
+const INPUT_VRS: [u32; 5] = [r::BASE_FX, r::BASE_FZ, r::HUB_X, r::HUB_Z, r::ROAD_Z];
+
+fn inputs(v: &Store) -> RingInputs {
+    RingInputs::from_fn(|k| v.real(INPUT_VRS[k]))
 }
 
-/// The input value references in the order of [`Inputs::to_array`] (`None`: not an input of
-/// this FMU).
-const INPUT_VRS: [Option<u32>; 6] =
-    [Some(r::BASE_FX), Some(r::BASE_FZ), Some(r::HUB_X), Some(r::HUB_Z), Some(r::ROAD_Z), None];
-
 /// The input derivatives of `order` set for the next step.
-fn given(v: &Store, order: usize) -> Given {
-    INPUT_VRS.map(|vr| vr.and_then(|vr| v.real_derivative(vr, order)))
+fn given(v: &Store, order: usize) -> [Option<f64>; 5] {
+    INPUT_VRS.map(|vr| v.real_derivative(vr, order))
 }
 
 fn extrapolation(v: &Store) -> Result<Extrapolation, ModelError> {
@@ -107,7 +99,7 @@ fn extrapolation(v: &Store) -> Result<Extrapolation, ModelError> {
 }
 
 /// Writes the outputs into the store.
-fn publish(out: &Outputs, v: &mut Store) {
+fn publish(out: &RingOutputs, v: &mut Store) {
     v.set_real(r::HUB_FX, out.hub_fx);
     v.set_real(r::HUB_FZ, out.hub_fz);
     v.set_real(r::BASE_U, out.base_u);
@@ -205,7 +197,7 @@ pub struct RingTire {
     /// Whether the vibration amplitude warning has been given (reset when it falls back).
     warned_amplitude: bool,
     /// The inputs at the previous communication points (for the extrapolation).
-    samples: InputSamples,
+    samples: InputSamples<RingInputs>,
 }
 
 impl RingTire {
@@ -230,7 +222,7 @@ impl RingTire {
 
     /// The path the next step will follow from the current time, for a step as long as the
     /// last one (maxStep at the start): the derivatives set for it, or the extrapolation.
-    fn path_now(&self, v: &Store) -> Result<InputPath, ModelError> {
+    fn path_now(&self, v: &Store) -> Result<InputPath<RingInputs>, ModelError> {
         let Some(it) = &self.integrator else { return Ok(InputPath::hold(inputs(v))) };
         let t = it.time();
         let h = self.samples.since_last(t).unwrap_or(it.max_step());
@@ -250,8 +242,9 @@ impl RingTire {
 /// Version of the model's FMU-state payload. 3: the integrator's acceleration excludes the
 /// input-rate (damper) forces, which act as impulses, and its rates are the mean over maxStep.
 /// 4: inputs at the start of the step (FMI timing); the input samples follow the integrator
-/// state.
-const PAYLOAD_VERSION: u32 = 4;
+/// state. 5: the ring's five inputs (baseFx, baseFz, hubX, hubZ, roadZ) instead of a slot for
+/// every system's six (a state of version 4 is refused by name).
+const PAYLOAD_VERSION: u32 = 5;
 
 /// The vibration amplitude (as a fraction of R) above which a warning is logged.
 const AMPLITUDE_WARNING: f64 = 0.05;
@@ -356,10 +349,7 @@ impl Model for RingTire {
     /// First derivatives of the hub forces (through [`LinearRing::hub_force_rate`]) and of the
     /// base displacements (the base node's velocity).
     fn output_derivative(&self, v: &Store, vr: u32, _order: u32, _ctx: &mut Context<'_>) -> Result<f64, ModelError> {
-        let it = self
-            .integrator
-            .as_ref()
-            .ok_or_else(|| ModelError::error("output derivatives are available after fmi2ExitInitializationMode"))?;
+        let it = dynamics_fmu::running(&self.integrator, "output derivatives")?;
         let st = it.state();
         match vr {
             r::HUB_FX | r::HUB_FZ => {
@@ -379,38 +369,32 @@ impl Model for RingTire {
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
-        match &self.integrator {
-            None => out.push(0),
-            Some(it) => {
-                out.push(1);
-                it.state().encode(out);
-                self.samples.encode(out);
-            }
-        }
+        save_running(out, self.integrator.as_ref(), |w, it| dynamics_fmu::save(w, it, &self.samples));
     }
 
     fn restore_state(v: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError> {
-        let bad = |what: String| ModelError::error(format!("RingTire state payload: {what}"));
-        let mut model = RingTire::default();
-        match bytes.split_first() {
-            Some((0, [])) => Ok(model),
-            Some((1, bytes)) => {
-                // The matrices are rebuilt from the parameters (deterministic: bit-identical).
-                let p = model.prepare(v, ctx)?;
-                let (state, used) =
-                    IntegratorState::decode_prefix(bytes, p.sys.dim()).map_err(|e| bad(e.to_string()))?;
-                let (samples, n) = InputSamples::decode(&bytes[used..]).map_err(|e| bad(e.to_string()))?;
-                if used + n != bytes.len() {
-                    return Err(bad(format!("{} trailing bytes", bytes.len() - used - n)));
-                }
-                model.samples = samples;
-                let mut it = model.start_integrator(&p, v, state.time)?;
-                it.restore(&state).map_err(error)?;
-                model.integrator = Some(it);
-                Ok(model)
-            }
-            Some((f, _)) => Err(bad(format!("unknown flag {f} or trailing bytes"))),
-            None => Err(bad("empty".into())),
+        restore_running(bytes, |r| {
+            let mut model = RingTire::default();
+            // The matrices are rebuilt from the parameters (deterministic: bit-identical); the
+            // time, with the rest of the state, is the saved one.
+            let p = model.prepare(v, ctx)?;
+            let mut it = model.start_integrator(&p, v, 0.0)?;
+            model.samples = dynamics_fmu::restore(r, &mut it)?;
+            model.integrator = Some(it);
+            Ok(model)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The value references follow the ring's signals, by name.
+    #[test]
+    fn the_input_references_are_the_rings_signals() {
+        for (name, vr) in RingInputs::NAMES.iter().zip(INPUT_VRS) {
+            assert_eq!(DESCRIPTION.variable_by_name(name).map(|v| v.value_reference), Some(vr), "{name}");
         }
     }
 }

@@ -1,13 +1,17 @@
-//! The RingTire variable table: the one source of truth for names, value references, units,
-//! causalities and start values. The model description (`modelDescription.xml`) and the
-//! FMU's documentation are generated from it.
+//! The RingTire variable table: the one source of truth for value references, causalities,
+//! declared types and the FMU-only variables. The model description (`modelDescription.xml`)
+//! and the FMU's documentation are generated from it. The physics parameters' names,
+//! descriptions, units, start values and ranges come from the physics' table
+//! ([`ringtire::spec`]), which the validation and the command line read too.
 
+use dynamics_fmu::{fixed, integer_parameter, parameter};
 use fmi2_cs::si::{types, unit};
 use fmi2_cs::{
     Causality as C, CoSimulationCapabilities, DefaultExperiment, LogCategory, ModelDescription, ScalarVariable as Var,
     TypeDefinition, UnitDefinition, Variability as V,
 };
 use ringtire::dynamics::Extrapolation;
+use ringtire::spec;
 
 /// Real value references.
 pub mod real {
@@ -142,40 +146,29 @@ static DEPENDS_HUB: [u32; 2] = [r::HUB_X, r::HUB_Z];
 /// The contact force: load + baseFz (contact = 1), or the road spring's far end (contact = 2).
 static DEPENDS_BASE_AND_ROAD: [u32; 2] = [r::BASE_FZ, r::ROAD_Z];
 
-/// A fixed Real parameter of declared type `ty` (which carries the unit).
-const fn param(name: &'static str, vr: u32, ty: &'static str, start: f64, min: f64, max: f64) -> Var {
-    Var::real(name, vr, C::Parameter, V::Fixed).declared_type(ty).start(start).min(min).max(max)
-}
-
 static VARIABLES: &[Var] = &[
     // Ring parameters: Table 2 of the paper.
-    param("E", r::E, "Pressure", 2.6611e9, 1e5, 1e12).description("Young modulus of the tread ring"),
-    param("rho", r::RHO, "Density", 1160.7, 1.0, 1e5).description("Density of the tread ring"),
-    param("R", r::R, "Length", 0.285, 0.01, 10.0).description("Radius of the ring's neutral fibre"),
-    param("thickness", r::THICKNESS, "Length", 0.01, 0.0, 5.0).description("Thickness e of the tread beam (0 < e <= R/2)"),
-    param("width", r::WIDTH, "Length", 0.085, 0.0, 10.0).description("Width b of the tread beam (> 0)"),
-    param("nu", r::NU, "Ratio", 0.3, -0.99, 0.5).description("Poisson coefficient (shear modulus G = E / (2 (1 + nu)))"),
-    param("kR", r::K_R, "SidewallStiffness", 4.35e6, 0.0, 1e12)
-        .description("Radial sidewall stiffness per unit length of ring (> 0)"),
-    param("kTheta", r::K_THETA, "SidewallStiffness", 3.19e5, 0.0, 1e12)
-        .description("Tangential sidewall stiffness per unit length of ring (> 0)"),
+    parameter(&spec::E, r::E, "Pressure"),
+    parameter(&spec::RHO, r::RHO, "Density"),
+    parameter(&spec::R, r::R, "Length"),
+    parameter(&spec::THICKNESS, r::THICKNESS, "Length"),
+    parameter(&spec::WIDTH, r::WIDTH, "Length"),
+    parameter(&spec::NU, r::NU, "Ratio"),
+    parameter(&spec::K_R, r::K_R, "SidewallStiffness"),
+    parameter(&spec::K_THETA, r::K_THETA, "SidewallStiffness"),
     // Load case.
-    param("pressure", r::PRESSURE, "Pressure", 2.5e5, 0.0, 1e7).description("Inflation pressure (follower load p * width)"),
-    param("Omega", r::OMEGA, "AngularVelocity", 100.0, -1e4, 1e4)
-        .description("Rotation speed; positive rolls forward (+x), road speed Omega * R"),
-    param("load", r::LOAD, "Force", 2452.5, 0.0, 1e8)
-        .description("Vehicle load: stationary vertical force at the base (the paper's 250 kg)"),
+    parameter(&spec::PRESSURE, r::PRESSURE, "Pressure"),
+    parameter(&spec::OMEGA, r::OMEGA, "AngularVelocity"),
+    parameter(&spec::LOAD, r::LOAD, "Force"),
     // Damping and time integration.
-    param("alphaM", r::ALPHA_M, "InverseTime", 10.0, 0.0, 1e6)
-        .description("Rayleigh damping, mass-proportional coefficient (0 with betaK = 0: the paper's undamped model)"),
-    param("betaK", r::BETA_K, "Time", 2e-5, 0.0, 1.0)
-        .description("Rayleigh damping, stiffness-proportional coefficient (damps the sidewalls too)"),
-    param("newmarkBeta", r::NEWMARK_BETA, "Ratio", 0.25, 0.0, 1.0)
+    parameter(&spec::ALPHA_M, r::ALPHA_M, "InverseTime"),
+    parameter(&spec::BETA_K, r::BETA_K, "Time"),
+    fixed("newmarkBeta", r::NEWMARK_BETA, "Ratio", 0.25, 0.0, 1.0)
         .description("Newmark beta (integrator = 1); unconditionally stable for 2 beta >= gamma >= 1/2"),
-    param("newmarkGamma", r::NEWMARK_GAMMA, "Ratio", 0.5, 0.5, 2.0).description("Newmark gamma (integrator = 1)"),
-    param("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
+    fixed("newmarkGamma", r::NEWMARK_GAMMA, "Ratio", 0.5, 0.5, 2.0).description("Newmark gamma (integrator = 1)"),
+    fixed("maxStep", r::MAX_STEP, "Time", 1e-4, 1e-9, 1.0)
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
-    param("rhoInf", r::RHO_INF, "Ratio", 0.9, 0.0, 1.0)
+    fixed("rhoInf", r::RHO_INF, "Ratio", 0.9, 0.0, 1.0)
         .description("High-frequency spectral radius of generalised-alpha (integrator = 2)"),
     // Road contact (contact = 2).
     Var::integer("contact", i::CONTACT, C::Parameter, V::Fixed)
@@ -183,14 +176,9 @@ static VARIABLES: &[Var] = &[
         .min_integer(1)
         .max_integer(2)
         .description("Base condition: 1 prescribed base force (baseFx, baseFz; the paper's), 2 road (contact spring and damper on roadZ; cannot pull)"),
-    param("kContact", r::K_CONTACT, "Stiffness", 2e6, 0.0, 1e12)
-        .description("Road contact stiffness between the base node and the road (contact = 2; > 0)"),
-    param("cContact", r::C_CONTACT, "Damping", 50.0, 0.0, 1e9).description("Road contact damping (contact = 2)"),
-    Var::integer("nodes", i::NODES, C::Parameter, V::Fixed)
-        .start_integer(128)
-        .min_integer(8)
-        .max_integer(65536)
-        .description("Number of nodes on the circumference"),
+    parameter(&spec::K_CONTACT, r::K_CONTACT, "Stiffness"),
+    parameter(&spec::C_CONTACT, r::C_CONTACT, "Damping"),
+    integer_parameter(&spec::NODES, i::NODES),
     Var::integer("scheme", i::SCHEME, C::Parameter, V::Fixed)
         .start_integer(1)
         .min_integer(1)

@@ -3,5 +3,5 @@
 
 fn main() {
     println!("cargo:rerun-if-changed=c/logger.c");
-    cc::Build::new().file("c/logger.c").warnings(true).extra_warnings(true).compile("ringtire_robustness_logger");
+    cc::Build::new().file("c/logger.c").warnings(true).extra_warnings(true).compile("fmi2_importer_logger");
 }

@@ -9,8 +9,8 @@
 
 use std::sync::Arc;
 
-use crate::dynamics::{Inputs, IntegratorState, LinearSystem, Solve};
-use crate::error::{Error, Result};
+use ringtire::dynamics::{IntegratorState, LinearSystem, Signals, Solve};
+use ringtire::{Error, Result};
 
 /// Quarter-car parameters (SI).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,35 +27,72 @@ pub struct QuarterCarParams {
     pub g: f64,
 }
 
+/// The quarter car's parameters, one `const` each (name, description, unit, default, range):
+/// the FMU's variable table, the validation, the defaults and the command line read them.
+pub mod spec {
+    use ringtire::ParamSpec;
+    use ringtire::ring::params::G_STANDARD;
+
+    pub const MS: ParamSpec = ParamSpec::real("ms", "Sprung mass (body share of this corner)", "kg", 210.0, 1e-3, 1e6);
+    pub const MU: ParamSpec =
+        ParamSpec::real("mu", "Unsprung mass (wheel and axle, without the tyre ring)", "kg", 40.0, 1e-3, 1e6);
+    pub const KS: ParamSpec = ParamSpec::real("ks", "Suspension stiffness", "N/m", 16000.0, 0.0, 1e9);
+    pub const CS: ParamSpec = ParamSpec::real("cs", "Suspension damping", "N.s/m", 1000.0, 0.0, 1e8);
+    pub const G: ParamSpec = ParamSpec::real("g", "Gravity", "m/s2", G_STANDARD, 0.0, 100.0);
+}
+
 impl Default for QuarterCarParams {
-    /// 210 kg + 40 kg = 250 kg, the paper's load; 16 kN/m, 1 kN s/m.
+    /// 210 kg + 40 kg = 250 kg, the paper's load; 16 kN/m, 1 kN s/m ([`spec`]).
     fn default() -> Self {
-        Self { ms: 210.0, mu: 40.0, ks: 16000.0, cs: 1000.0, g: crate::ring::params::G_STANDARD }
+        Self::DEFAULT
     }
 }
 
 impl QuarterCarParams {
+    /// The defaults of [`spec`].
+    pub const DEFAULT: Self = Self {
+        ms: spec::MS.default,
+        mu: spec::MU.default,
+        ks: spec::KS.default,
+        cs: spec::CS.default,
+        g: spec::G.default,
+    };
+
+    /// Checks every parameter against its range in [`spec`]; the error names it.
     pub fn validate(&self) -> Result<()> {
-        let checks = [
-            ("ms", self.ms, 1e-3, 1e6, "kg"),
-            ("mu", self.mu, 1e-3, 1e6, "kg"),
-            ("ks", self.ks, 0.0, 1e9, "N/m"),
-            ("cs", self.cs, 0.0, 1e8, "N s/m"),
-            ("g", self.g, 0.0, 100.0, "m/s2"),
-        ];
-        for (name, v, lo, hi, unit) in checks {
-            if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err(Error::Invalid(format!(
-                    "parameter `{name}` = {v} is outside the allowed range [{lo}, {hi:e}] {unit}"
-                )));
-            }
+        for (spec, v) in
+            [(spec::MS, self.ms), (spec::MU, self.mu), (spec::KS, self.ks), (spec::CS, self.cs), (spec::G, self.g)]
+        {
+            spec.check(v)?;
         }
         Ok(())
     }
 
     /// The static force on the wheel centre, (ms + mu) g, N.
-    pub fn static_hub_force(&self) -> f64 {
+    pub const fn static_hub_force(&self) -> f64 {
         (self.ms + self.mu) * self.g
+    }
+}
+
+/// The signal that drives the quarter car.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct QuarterCarInputs {
+    /// Vertical force of the tyre on the wheel centre (total, up), N.
+    pub hub_fz: f64,
+}
+
+impl Signals for QuarterCarInputs {
+    const NAMES: &'static [&'static str] = &["hubFz"];
+
+    fn get(&self, k: usize) -> f64 {
+        match k {
+            0 => self.hub_fz,
+            _ => panic!("the quarter car has one input, not {}", k + 1),
+        }
+    }
+
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        QuarterCarInputs { hub_fz: f(0) }
     }
 }
 
@@ -98,6 +135,7 @@ impl Solve for Dense2 {
 }
 
 impl LinearSystem for QuarterCar {
+    type Inputs = QuarterCarInputs;
     type Outputs = QuarterCarOutputs;
 
     fn dim(&self) -> usize {
@@ -120,8 +158,8 @@ impl LinearSystem for QuarterCar {
         y[1] -= f;
     }
 
-    fn forcing_add(&self, _mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
-        y[1] += s * (inputs.hub_force_z - self.params.static_hub_force());
+    fn forcing_add(&self, _mode: u8, s: f64, inputs: &QuarterCarInputs, y: &mut [f64]) {
+        y[1] += s * (inputs.hub_fz - self.params.static_hub_force());
     }
 
     fn factorise(&self, _mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
@@ -135,7 +173,7 @@ impl LinearSystem for QuarterCar {
         Ok(Arc::new(Dense2([[m[1][1] / det, -m[0][1] / det], [-m[1][0] / det, m[0][0] / det]])))
     }
 
-    fn outputs(&self, st: &IntegratorState) -> QuarterCarOutputs {
+    fn outputs(&self, st: &IntegratorState<QuarterCarInputs>) -> QuarterCarOutputs {
         QuarterCarOutputs { hub_z: st.u[1], body_z: st.u[0], body_acc: st.a[0] }
     }
 }

@@ -4,7 +4,7 @@
 //! The road is described along its length x (m) and sampled at x = v t, v the road speed
 //! (Omega R for the rolling ring).
 
-use crate::error::{Error, Result};
+use ringtire::{Error, Result};
 
 /// A road profile along its length.
 #[derive(Clone, Debug, PartialEq)]

@@ -11,11 +11,43 @@ use std::sync::{Arc, Mutex};
 use faer::c64;
 use faer::sparse::linalg::lu::SymbolicLu;
 
-use crate::arnoldi::largest_eigenpairs;
-use crate::dynamics::ring::CLOSED;
-use crate::dynamics::{Contact, Inputs, IntegratorState, LinearRing, LinearSystem, QuarterCarParams, Solve};
-use crate::error::{Error, Result};
-use crate::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
+use ringtire::arnoldi::largest_eigenpairs;
+use ringtire::dynamics::{
+    CLOSED, Contact, Integrator, IntegratorState, LinearRing, LinearSystem, Method, RingInputs, Signals, Solve,
+};
+use ringtire::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
+use ringtire::{Error, Result};
+
+use crate::quarter_car::QuarterCarParams;
+use crate::road::RoadProfile;
+
+/// The signals that drive the coupled system: the ring's inputs less the wheel-centre motion,
+/// which the quarter car now gives.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CoupledInputs {
+    /// Dynamic contact force on the ring's base node, N.
+    pub base_fx: f64,
+    pub base_fz: f64,
+    /// Road height under the contact point relative to its stationary level, m.
+    pub road_z: f64,
+}
+
+impl Signals for CoupledInputs {
+    const NAMES: &'static [&'static str] = &["baseFx", "baseFz", "roadZ"];
+
+    fn get(&self, k: usize) -> f64 {
+        match k {
+            0 => self.base_fx,
+            1 => self.base_fz,
+            2 => self.road_z,
+            _ => panic!("the coupled system has {} inputs, not {}", Self::NAMES.len(), k + 1),
+        }
+    }
+
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        CoupledInputs { base_fx: f(0), base_fz: f(1), road_z: f(2) }
+    }
+}
 
 /// Outputs of the coupled system.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,11 +86,11 @@ impl RingQuarterCar {
         if ring.contact.is_none() {
             return Err(Error::Invalid("the coupled reference needs a ring with a road contact".into()));
         }
-        let n = ring.m_diag.len();
+        let n = ring.dim();
         let (zs, zu) = (n, n + 1);
-        let rh = ring.r_dtheta;
+        let rh = ring.r_dtheta();
         let bk = ring.rayleigh.beta_k;
-        let (hub_z, g_z, s_zz) = (&ring.hub_unit[1], &ring.g[1], ring.s_hub[1][1]);
+        let (hub_z, g_z, s_zz) = (&ring.hub_unit()[1], &ring.hub_force_rows()[1], ring.s_hub_zz());
         let rp = &ring.matrices.K.pattern;
         let mut entries: Vec<(usize, usize)> = Vec::with_capacity(rp.nnz() + 4 * n + 4);
         for j in 0..n {
@@ -79,7 +111,7 @@ impl RingQuarterCar {
         for j in 0..n {
             for p in rp.col_ptr()[j]..rp.col_ptr()[j + 1] {
                 let i = rp.row_idx()[p];
-                c.add(i, j, rh * ring.c_damped.values[p]);
+                c.add(i, j, rh * ring.damped_gyroscopic().values[p]);
                 k.add(i, j, rh * ring.matrices.K.values[p]);
             }
         }
@@ -99,10 +131,10 @@ impl RingQuarterCar {
             m.add(zu, zs, -s);
             m.add(zu, zu, s + extra);
         }
-        let mut mass: Vec<f64> = ring.m_diag.iter().map(|m| rh * m).collect();
+        let mut mass: Vec<f64> = ring.mass().iter().map(|m| rh * m).collect();
         mass.extend([qc.ms, qc.mu]);
         let symbolic = symbolic_lu(&pattern)?;
-        let imbalance = ring.hub_static[1] - qc.static_hub_force();
+        let imbalance = ring.hub_static()[1] - qc.static_hub_force();
         Ok(Self { ring, qc, rh, n_ring: n, mass, c, k, symbolic, imbalance })
     }
 
@@ -156,6 +188,7 @@ impl RingQuarterCar {
 }
 
 impl LinearSystem for RingQuarterCar {
+    type Inputs = CoupledInputs;
     type Outputs = CoupledOutputs;
 
     fn dim(&self) -> usize {
@@ -176,24 +209,24 @@ impl LinearSystem for RingQuarterCar {
         y[0] += s * self.contact_terms(mode).0 * x[0];
     }
 
-    fn forcing_add(&self, mode: u8, s: f64, inputs: &Inputs, y: &mut [f64]) {
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &CoupledInputs, y: &mut [f64]) {
         let ring = &self.ring;
-        let up = ring.base_unit[1];
-        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load, inputs);
+        let [along, up] = ring.base_unit();
+        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load(), inputs.road_z);
         for k in 0..2 {
-            y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * ring.base_unit[0][k]);
+            y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * along[k]);
         }
         y[self.n_ring + 1] += s * self.imbalance;
     }
 
     /// The contact damper's far end moved with the road (the wheel centre is an unknown here).
-    fn velocity_impulse(&self, mode: u8, delta: &Inputs, dv: &mut [f64]) -> bool {
+    fn velocity_impulse(&self, mode: u8, delta: &CoupledInputs, dv: &mut [f64]) -> bool {
         let p = self.contact().input_impulse(mode, delta.road_z);
         if p == 0.0 {
             return false;
         }
         // An upward impulse at the base node (radially inward: base_unit[1] per N s).
-        let up = self.ring.base_unit[1];
+        let up = self.ring.base_unit()[1];
         dv.fill(0.0);
         for k in 0..2 {
             dv[k] = self.rh * p * up[k] / self.mass[k];
@@ -211,32 +244,33 @@ impl LinearSystem for RingQuarterCar {
         Ok(Arc::new(Mutex::new(SparseLu::with_symbolic(self.symbolic.clone(), &keff)?)))
     }
 
-    fn initial_mode(&self, inputs: &Inputs) -> u8 {
-        self.contact().initial_mode(self.ring.load, inputs)
+    fn initial_mode(&self, inputs: &CoupledInputs) -> u8 {
+        self.contact().initial_mode(self.ring.load(), inputs.road_z)
     }
 
-    fn mode_for(&self, _mode: u8, u: &[f64], v: &[f64], inputs: &Inputs, rates: &Inputs) -> u8 {
-        self.contact().mode_for(self.ring.load, u, v, inputs, rates)
+    fn mode_for(&self, _mode: u8, u: &[f64], v: &[f64], inputs: &CoupledInputs, rates: &CoupledInputs) -> u8 {
+        self.contact().mode_for(self.ring.load(), u, v, inputs.road_z, rates.road_z)
     }
 
     /// The ring's deformation (without its rigid translation by the wheel centre zu) must stay
     /// within R/2, as for the ring alone.
-    fn check_state(&self, u: &[f64], inputs: &Inputs) -> Result<()> {
+    fn check_state(&self, u: &[f64], inputs: &CoupledInputs) -> Result<()> {
         let n = self.n_ring;
-        self.ring.check_state(&u[..n], &Inputs { hub_z: u[n + 1], ..*inputs })
+        let CoupledInputs { base_fx, base_fz, road_z } = *inputs;
+        self.ring.check_state(&u[..n], &RingInputs { base_fx, base_fz, hub_x: 0.0, hub_z: u[n + 1], road_z })
     }
 
-    fn outputs(&self, st: &IntegratorState) -> CoupledOutputs {
+    fn outputs(&self, st: &IntegratorState<CoupledInputs>) -> CoupledOutputs {
         let ring = &self.ring;
         let n = self.n_ring;
         let (u, v) = (&st.u[..n], &st.v[..n]);
         let (zu, vzu) = (st.u[n + 1], st.v[n + 1]);
         let bk = ring.rayleigh.beta_k;
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
-        let hub_fz =
-            ring.hub_static[1] + dot(&ring.g[1], u) + bk * dot(&ring.g[1], v) - ring.s_hub[1][1] * (zu + bk * vzu);
+        let g_z = &ring.hub_force_rows()[1];
+        let hub_fz = ring.hub_static()[1] + dot(g_z, u) + bk * dot(g_z, v) - ring.s_hub_zz() * (zu + bk * vzu);
         let contact_force = if st.mode == CLOSED {
-            self.contact().force(ring.load, &st.u, &st.v, &st.inputs, &st.rates).max(0.0)
+            self.contact().force(ring.load(), &st.u, &st.v, st.inputs.road_z, st.rates.road_z).max(0.0)
         } else {
             0.0
         };
@@ -257,11 +291,11 @@ impl RingQuarterCar {
     /// `dt` (the road height of each step's end is reached linearly, as in the FMUs).
     pub fn run_on_road(
         self: &Arc<Self>,
-        road: &crate::road::RoadProfile,
+        road: &RoadProfile,
         speed: f64,
         duration: f64,
         dt: f64,
-        method: crate::dynamics::Method,
+        method: Method,
     ) -> Result<CoupledRun> {
         road.validate()?;
         if !(dt > 0.0 && duration > 0.0 && (duration / dt) < 1e8) {
@@ -269,7 +303,7 @@ impl RingQuarterCar {
                 "duration {duration} s and step {dt} s must be > 0 (at most 1e8 steps)"
             )));
         }
-        let mut it = crate::dynamics::Integrator::new(self.clone(), method, dt, Inputs::default(), 0.0)?;
+        let mut it = Integrator::new(self.clone(), method, dt, CoupledInputs::default(), 0.0)?;
         let steps = (duration / dt).round() as usize;
         let mut run = CoupledRun {
             time: Vec::with_capacity(steps + 1),
@@ -282,7 +316,7 @@ impl RingQuarterCar {
         for k in 1..=steps {
             let t = k as f64 * dt;
             let z = road.height_at(speed * t);
-            it.advance(dt, &Inputs { road_z: z, ..Inputs::default() })?;
+            it.advance(dt, &CoupledInputs { road_z: z, ..CoupledInputs::default() })?;
             run.time.push(t);
             run.road_z.push(z);
             run.outputs.push(it.outputs());

@@ -9,7 +9,7 @@
 typedef void (*rt_record_fn)(void *ctx, const char *instance_name, int status, const char *category,
                              const char *message);
 
-/* Must match `Env` in src/importer.rs. */
+/* Must match `Env` in src/ffi.rs. */
 struct rt_env {
     rt_record_fn record;
     void *ctx;

@@ -5,12 +5,9 @@
 use std::sync::Arc;
 
 use faer::Mat;
-use ringtire::dynamics::{
-    Contact, Inputs, Integrator, LinearRing, LinearSystem, Method, QuarterCar, QuarterCarParams, Rayleigh,
-    RingQuarterCar,
-};
-use ringtire::road::RoadProfile;
+use ringtire::dynamics::{Contact, Integrator, LinearRing, LinearSystem, Method, Rayleigh, RingInputs};
 use ringtire::{NewtonOptions, Ring, RingParams, Scheme};
+use ringtire_vehicle::{QuarterCar, QuarterCarInputs, QuarterCarParams, RingQuarterCar, RoadProfile};
 
 const DAMPING: Rayleigh = Rayleigh { alpha_m: 10.0, beta_k: 2e-5 };
 const CONTACT: Contact = Contact { stiffness: 2e6, damping: 50.0 };
@@ -56,16 +53,18 @@ fn on_a_flat_road_the_car_stays_at_rest() {
 fn jacobi(h: f64, duration: f64, road: &RoadProfile) -> (Vec<f64>, Vec<f64>) {
     let ring = Arc::new(tyre());
     let car = Arc::new(QuarterCar::new(QuarterCarParams::default()).unwrap());
-    let mut tyre_it = Integrator::new(ring, Method::default(), 1e-4, Inputs::default(), 0.0).unwrap();
-    let at_rest = Inputs { hub_force_z: 2452.5, ..Inputs::default() };
+    let mut tyre_it = Integrator::new(ring, Method::default(), 1e-4, RingInputs::default(), 0.0).unwrap();
+    let at_rest = QuarterCarInputs { hub_fz: 2452.5 };
     let mut car_it = Integrator::new(car, Method::default(), 1e-4, at_rest, 0.0).unwrap();
     let steps = (duration / h).round() as usize;
     let (mut fz, mut acc) = (Vec::new(), Vec::new());
     for k in 0..steps {
         let t1 = (k + 1) as f64 * h;
         let (hub_fz, hub_z) = (tyre_it.outputs().hub_fz, car_it.outputs().hub_z);
-        tyre_it.advance(h, &Inputs { road_z: road.height_at(speed() * t1), hub_z, ..Inputs::default() }).unwrap();
-        car_it.advance(h, &Inputs { hub_force_z: hub_fz, ..Inputs::default() }).unwrap();
+        tyre_it
+            .advance(h, &RingInputs { road_z: road.height_at(speed() * t1), hub_z, ..RingInputs::default() })
+            .unwrap();
+        car_it.advance(h, &QuarterCarInputs { hub_fz }).unwrap();
         fz.push(tyre_it.outputs().hub_fz - 2452.5);
         acc.push(car_it.outputs().body_acc);
     }
