@@ -649,7 +649,7 @@ fn debug_logging_and_percent_escaping() {
 }
 
 /// The sound alternative to a non-variadic logger: a real variadic C logger that formats the
-/// message with vsnprintf (the importer's `Logger::Printf`, `fmi2/importer/c/logger.c`). If the
+/// message with vsnprintf (the importer's `Logger::Printf`, `importer/c/logger.c`). If the
 /// layer passed an unescaped '%', vsnprintf would read a variadic argument that is not there.
 #[test]
 fn c_variadic_logger() {

@@ -14,8 +14,8 @@
 //!
 //! All `unsafe` code is in one module, `ffi`: the function table, the loggers and the calls.
 //! Used by the tests of `fmi2-cs` (toy models exported into the test binaries), by
-//! `ringtire-robustness` (the RingTire FMU linked: the fuzz harness and the tests) and by the
-//! tests of `fmu-build` (both packaged FMUs, loaded). `fmi2-cs` has it as a dev-dependency while
+//! `ringtire-robustness` (the RingTire FMU linked: the fuzz harness and the tests; the packaged
+//! FMU unpacked for the valgrind run). `fmi2-cs` has it as a dev-dependency while
 //! it depends on `fmi2-cs`, for the C types of the header and `Status` only: integration tests
 //! link the one `fmi2_cs`, so the cycle joins nothing twice.
 #![deny(unsafe_code)]
