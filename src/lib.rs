@@ -12,6 +12,7 @@
 pub mod ad;
 pub mod analysis;
 pub mod arnoldi;
+pub mod contact;
 pub mod dynamics;
 pub mod error;
 pub mod ring;

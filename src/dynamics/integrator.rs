@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use super::system::{IntegratorState, LinearSystem, Signals, Solve};
+use super::system::{EndOfStep, IntegratorState, LinearSystem, Signals, Solve};
 use crate::error::{Error, Result};
 
 /// The time-stepping scheme.
@@ -501,7 +501,20 @@ impl<S: LinearSystem> Integrator<S> {
             }
             sys.internal_force_add(mode, -1.0, ut, vt, rhs);
         }
-        self.cache[slot].factor.solve_in_place(rhs)?;
+        let factor = &*self.cache[slot].factor;
+        factor.solve_in_place(rhs)?;
+        let step = EndOfStep {
+            time: s.time + dt,
+            dt,
+            beta,
+            gamma,
+            alpha_f,
+            u_tilde: u_new,
+            v_tilde: v_new,
+            inputs: next,
+            rates: &s.rates,
+        };
+        sys.end_of_step(&step, factor, rhs)?;
         if !rhs.iter().all(|x| x.is_finite()) {
             return Err(Error::Linalg("time step produced a non-finite state".into()));
         }

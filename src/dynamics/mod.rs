@@ -23,14 +23,16 @@
 //! to input rates (dampers) act as their exact impulses.
 
 pub mod block;
+mod footprint;
 mod harmonic;
 mod integrator;
 mod ring;
 mod sampled;
 mod system;
 
+pub use footprint::{FootprintOutputs, FootprintRing};
 pub use harmonic::{fit_harmonic, harmonic_response};
 pub use integrator::{FLUSH_BELOW, InputPath, Integrator, MAX_SUBSTEPS, Method};
 pub use ring::{CLOSED, Contact, LinearRing, OPEN, Rayleigh, RingInputs, RingOutputs};
 pub use sampled::{Extrapolation, Given, InputSamples};
-pub use system::{IntegratorState, LinearSystem, Signals, Solve};
+pub use system::{EndOfStep, IntegratorState, LinearSystem, Signals, Solve};

@@ -143,11 +143,36 @@ pub trait LinearSystem: Send + Sync + 'static {
     }
     /// Outputs for a state.
     fn outputs(&self, state: &IntegratorState<Self::Inputs>) -> Self::Outputs;
+    /// Forces that depend non-linearly on the state at the end of a step (the footprint contact),
+    /// solved together with the step. On entry `a` is the new acceleration without them,
+    /// A a = rhs with A the cached factorisation `factor` of the effective matrix; on exit it
+    /// includes them. The default has none.
+    fn end_of_step(&self, _step: &EndOfStep<'_, Self::Inputs>, _factor: &dyn Solve, _a: &mut [f64]) -> Result<()> {
+        Ok(())
+    }
     /// Rejects a trial state outside the model's range (the step then fails and the state is
     /// left unchanged).
     fn check_state(&self, _u: &[f64], _inputs: &Self::Inputs) -> Result<()> {
         Ok(())
     }
+}
+
+/// What a step gives [`LinearSystem::end_of_step`]: the new state is u = u~ + beta dt^2 a,
+/// v = v~ + gamma dt a (Newmark), with the balance at t_{n+1-alpha_f}.
+pub struct EndOfStep<'a, I: Signals> {
+    /// Time at the end of the step, s, and the step, s.
+    pub time: f64,
+    pub dt: f64,
+    pub beta: f64,
+    pub gamma: f64,
+    /// The generalised-alpha weight of the forces (0 for Newmark).
+    pub alpha_f: f64,
+    /// The predictors u~, v~.
+    pub u_tilde: &'a [f64],
+    pub v_tilde: &'a [f64],
+    /// The inputs at the end of the step and the reported rates.
+    pub inputs: &'a I,
+    pub rates: &'a I,
 }
 
 /// The state of the integrator: everything needed to continue a run bit for bit.

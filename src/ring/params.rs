@@ -205,6 +205,41 @@ pub mod spec {
     .above_min();
     pub const C_CONTACT: ParamSpec =
         ParamSpec::real("cContact", "Road contact damping (contact = 2)", "N.s/m", 50.0, 0.0, 1e9);
+
+    // The footprint contact (`contact::Footprint`): a tread layer between the ring and the road.
+    /// 5e7 N/m^2: a tread rubber layer of modulus about 5 MPa and depth about 8.5 mm over the
+    /// width b = 0.085 m (kc = E_tread b / depth); the load case then presses it by about 0.5 mm
+    /// while the ring deflects by about 1 cm, so the footprint's length is set by the ring.
+    pub const K_FOOTPRINT: ParamSpec = ParamSpec::real(
+        "kFootprint",
+        "Footprint contact: normal stiffness of the tread layer per unit length of ring; must be > 0",
+        "N/m2",
+        5e7,
+        0.0,
+        1e12,
+    )
+    .above_min();
+    /// 1000 N s/m^2: a loss factor cc omega / kc of about 0.14 at the tread layer's own frequency
+    /// sqrt(kc / (rho A)) / (2 pi) = 1.1 kHz, the order of tread rubber's at that frequency.
+    pub const C_FOOTPRINT: ParamSpec = ParamSpec::real(
+        "cFootprint",
+        "Footprint contact: normal damping of the tread layer per unit length of ring (never pulls)",
+        "N.s/m2",
+        1000.0,
+        0.0,
+        1e9,
+    );
+    pub const CONTACT_POINTS: ParamSpec = ParamSpec {
+        integer: true,
+        ..ParamSpec::real(
+            "contactPoints",
+            "Footprint contact: contact points per element (between two nodes)",
+            "",
+            4.0,
+            1.0,
+            64.0,
+        )
+    };
 }
 
 impl RingParams {

@@ -124,14 +124,14 @@ impl Ring {
         max_abs(&r0).max(1e-9 * self.params().kR * self.params().R)
     }
 
-    fn scaled_increment(&self, dq: &[f64]) -> f64 {
+    pub(crate) fn scaled_increment(&self, dq: &[f64]) -> f64 {
         let inv_R = 1.0 / self.params().R;
         dq.chunks_exact(DOF).fold(0.0, |m, d| m.max((d[0] * inv_R).abs()).max((d[1] * inv_R).abs()).max(d[2].abs()))
     }
 
     /// Checks that a state is inside the model's range: no folding of the ring (positive stretch
     /// along every chord) and displacements small against the radius.
-    fn check_admissible(&self, q: &[f64], opts: &NewtonOptions) -> std::result::Result<(), String> {
+    pub(crate) fn check_admissible(&self, q: &[f64], opts: &NewtonOptions) -> std::result::Result<(), String> {
         let (R, n) = (self.params().R, self.nodes());
         let limit = opts.max_displacement_ratio * R;
         for i in 0..n {
@@ -272,7 +272,12 @@ impl Ring {
     }
 
     /// Solves J dq = -r with the shared symbolic analysis.
-    fn solve_jacobian(&self, jac: &CscMat<f64>, r: &[f64], lu: &mut Option<SparseLu<f64>>) -> Result<Vec<f64>> {
+    pub(crate) fn solve_jacobian(
+        &self,
+        jac: &CscMat<f64>,
+        r: &[f64],
+        lu: &mut Option<SparseLu<f64>>,
+    ) -> Result<Vec<f64>> {
         match lu {
             Some(f) => f.refactor(jac)?,
             None => *lu = Some(SparseLu::with_symbolic(self.symbolic().clone(), jac)?),

@@ -1,0 +1,536 @@
+//! The linearised ring rolling on the road through the footprint contact: the ring's M, C, K
+//! about its stationary state on the road (without the contact's stiffness), and the contact
+//! forces of the total displacement evaluated at the end of every step.
+//!
+//! M a + (C + D) v + K u = f(inputs) + E (phi(q_s + u, v, t) - phi_s), with phi the nodal contact
+//! forces of the candidate nodes (the lower part of the ring, selected by E) and phi_s their
+//! stationary value. With the step's effective matrix A factorised once per step size
+//! (without contact), the new acceleration is a = a0 + Z (phi(a) - phi_s), a0 = A^-1 rhs and
+//! Z = A^-1 E (its columns computed once per step size). Restricted to the candidate dofs
+//! S this is a small system, a_S = a0_S + G (phi(a_S) - phi_s) with G = E' A^-1 E, solved by
+//! semi-smooth Newton: the active set and the normals at each iterate, the Newton matrix
+//! I - G Phi (Phi = beta dt^2 dphi/du + gamma dt dphi/dv, non-zero on the active nodes only)
+//! reduced by the capacitance form to the active dofs. The step is accepted when the active
+//! set repeats and the increment is at round-off level; then a = a0 + Z (phi - phi_s), one
+//! product over the candidate columns. No factorisation of the full matrix after the first step
+//! of a step size, whatever the active set.
+#![allow(non_snake_case)]
+
+use std::sync::{Arc, Mutex};
+
+use super::ring::{LinearRing, RingInputs, RingOutputs};
+use super::system::{EndOfStep, IntegratorState, LinearSystem, Solve};
+use crate::contact::footprint::{self, Placement, PointForce};
+use crate::contact::stationary::RoadState;
+use crate::error::{Error, Result};
+use crate::sparse::DOF;
+
+/// Most semi-smooth Newton iterations of the contact in one step.
+pub const MAX_CONTACT_ITERATIONS: usize = 50;
+
+/// The ring on the road with the footprint contact, as a [`LinearSystem`].
+pub struct FootprintRing {
+    pub ring: LinearRing,
+    pub state: RoadState,
+    /// Road speed v, m/s: the road coordinate under the wheel centre is s0 + v t.
+    pub road_speed: f64,
+    /// Candidate elements and their nodes; the candidate dofs are (u, w) of those nodes.
+    elements: Vec<usize>,
+    nodes: Vec<usize>,
+    /// Position of a node in `nodes` (usize::MAX if not a candidate).
+    local: Vec<usize>,
+    /// The stationary contact forces on the candidate dofs.
+    phi_static: Vec<f64>,
+    /// The elements just outside the candidate zone, watched for contact.
+    border: Vec<usize>,
+    cache: Mutex<Vec<Arc<StepData>>>,
+}
+
+/// Per step size: Z = A^-1 E (column j: candidate dof j) and G = E' Z.
+struct StepData {
+    dt: f64,
+    z: Vec<Vec<f64>>,
+    g: Vec<f64>,
+    /// Capacitance factorisations of recent active sets.
+    kept: Mutex<Vec<Capacitance>>,
+}
+
+/// The outputs: the ring's, and the contact's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootprintOutputs {
+    pub ring: RingOutputs,
+    /// Total contact force on the ring (x, z), N.
+    pub contact_force: [f64; 2],
+    /// Active contact points.
+    pub active_points: usize,
+    /// Largest penetration of the tread layer, m.
+    pub max_penetration: f64,
+}
+
+impl FootprintRing {
+    /// The ring linearised about `state` (its stationary state on the road) with Rayleigh
+    /// damping, rolling at `road_speed` m/s (None: Omega R).
+    pub fn new(state: RoadState, rayleigh: super::ring::Rayleigh, road_speed: Option<f64>) -> Result<Self> {
+        let p = *state.ring.params();
+        let v = road_speed.unwrap_or(p.Omega * p.R);
+        if !v.is_finite() || v.abs() > 1e3 {
+            return Err(Error::Invalid(format!("road speed = {v} m/s is outside the allowed range [-1000, 1000] m/s")));
+        }
+        let matrices = state.ring.linearise(&state.stationary());
+        let ring = LinearRing::new(matrices, rayleigh)?;
+        let g = &state.geometry;
+        // Candidates: where the road can reach the ring, the road's highest point below the wheel
+        // centre plus a margin for the vibration.
+        let (top, _) = state.on_road.road.height_range();
+        let reach = p.R + g.offset - (state.height - top);
+        let margin = (0.02 * p.R).max(4.0 * g.offset).max(state.deflection());
+        let elements = g.lower_elements(reach + margin);
+        let n = p.nodes;
+        let mut nodes: Vec<usize> = elements.iter().flat_map(|&l| [l, (l + 1) % n]).collect();
+        nodes.sort_unstable();
+        nodes.dedup();
+        if elements.len() >= n / 2 {
+            return Err(Error::Invalid(format!(
+                "the road reaches {} of the ring's {n} elements (at most half allowed): the road rises too close to the wheel centre",
+                elements.len()
+            )));
+        }
+        let mut local = vec![usize::MAX; n];
+        for (k, &i) in nodes.iter().enumerate() {
+            local[i] = k;
+        }
+        let mut all = vec![0.0; n * DOF];
+        footprint::add_nodal_forces(g, &state.contacts, &mut all);
+        for (i, f) in all.chunks_exact(DOF).enumerate() {
+            if local[i] == usize::MAX && (f[0] != 0.0 || f[1] != 0.0) {
+                return Err(Error::Invalid(format!("stationary contact at node {i}, outside the candidate zone")));
+            }
+        }
+        let phi_static = nodes.iter().flat_map(|&i| [all[DOF * i], all[DOF * i + 1]]).collect();
+        let first = elements.iter().copied().find(|&l| !elements.contains(&((l + n - 1) % n))).unwrap_or(0);
+        let last = elements.iter().copied().find(|&l| !elements.contains(&((l + 1) % n))).unwrap_or(0);
+        let border = vec![(first + n - 1) % n, (last + 1) % n];
+        Ok(Self {
+            ring,
+            state,
+            road_speed: v,
+            elements,
+            nodes,
+            local,
+            phi_static,
+            border,
+            cache: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// Number of candidate dofs (2 per candidate node).
+    pub fn candidate_dofs(&self) -> usize {
+        2 * self.nodes.len()
+    }
+
+    /// Where the road is at time t.
+    pub fn placement(&self, t: f64) -> Placement {
+        Placement {
+            s: self.state.on_road.s + self.road_speed * t,
+            height: self.state.height,
+            velocity: [self.road_speed, 0.0],
+        }
+    }
+
+    /// The contact points of the candidate elements at time t for the vibration (u, v).
+    pub fn contacts(&self, t: f64, u: &[f64], v: &[f64]) -> Vec<PointForce> {
+        let (g, q) = (&self.state.geometry, &self.state.q);
+        let total = |i: usize| {
+            let a = g.node_vector(q, i);
+            let b = g.node_vector(u, i);
+            [a[0] + b[0], a[1] + b[1]]
+        };
+        let mut out = Vec::new();
+        self.state.footprint().contacts_with(
+            g,
+            &self.state.on_road.road,
+            &self.placement(t),
+            &total,
+            &|i| g.node_vector(v, i),
+            &self.elements,
+            &mut out,
+        );
+        out
+    }
+
+    fn step_data(&self, dt: f64, factor: &dyn Solve) -> Result<Arc<StepData>> {
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(d) = cache.iter().find(|d| d.dt == dt) {
+            return Ok(d.clone());
+        }
+        let n = self.ring.dim();
+        let m = self.candidate_dofs();
+        let mut z = Vec::with_capacity(m);
+        for j in 0..m {
+            let mut col = vec![0.0; n];
+            col[self.dof(j)] = 1.0;
+            factor.solve_in_place(&mut col)?;
+            z.push(col);
+        }
+        let mut g = vec![0.0; m * m];
+        for j in 0..m {
+            for i in 0..m {
+                g[i * m + j] = z[j][self.dof(i)];
+            }
+        }
+        let d = Arc::new(StepData { dt, z, g, kept: Mutex::new(Vec::new()) });
+        if cache.len() >= 6 {
+            cache.remove(0);
+        }
+        cache.push(d.clone());
+        Ok(d)
+    }
+
+    /// The global index of candidate dof j.
+    #[inline]
+    fn dof(&self, j: usize) -> usize {
+        DOF * self.nodes[j / 2] + j % 2
+    }
+
+    /// The contact forces phi on the candidate dofs of the points `f`.
+    fn phi(&self, f: &[PointForce], out: &mut [f64]) {
+        let g = &self.state.geometry;
+        let w = 1.0 / g.points as f64;
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for p in f {
+            let (l, k) = (p.index / g.points, p.index % g.points);
+            let (a, b) = g.element_nodes(l);
+            let xi = g.xi(k);
+            let fv = [p.force * p.normal[0] * w, p.force * p.normal[1] * w];
+            for (node, weight) in [(a, 1.0 - xi), (b, xi)] {
+                let c = g.to_node(fv, node);
+                let j = 2 * self.local[node];
+                out[j] += weight * c[0];
+                out[j + 1] += weight * c[1];
+            }
+        }
+    }
+
+    /// The contact forces phi - phi_s at the candidate dofs' acceleration a_S (into `phi`, with
+    /// the contact points into `contacts`) and the residual rho = a_S - a0_S - G (phi - phi_s).
+    #[allow(clippy::too_many_arguments)]
+    fn contact_residual(
+        &self,
+        step: &EndOfStep<'_, RingInputs>,
+        g: &[f64],
+        a0: &[f64],
+        a_s: &[f64],
+        placement: &Placement,
+        contacts: &mut Vec<PointForce>,
+        phi: &mut [f64],
+    ) -> Vec<f64> {
+        let m = a0.len();
+        let (bdt2, gdt) = (step.beta * step.dt * step.dt, step.gamma * step.dt);
+        let (geom, q) = (&self.state.geometry, &self.state.q);
+        let node_q = |i: usize| {
+            let j = 2 * self.local[i];
+            let u = step.u_tilde[DOF * i] + bdt2 * a_s[j];
+            let w = step.u_tilde[DOF * i + 1] + bdt2 * a_s[j + 1];
+            let s = geom.node_vector(q, i);
+            let b = geom.basis(i);
+            [s[0] + b[0][0] * u + b[0][1] * w, s[1] + b[1][0] * u + b[1][1] * w]
+        };
+        let node_v = |i: usize| {
+            let j = 2 * self.local[i];
+            let u = step.v_tilde[DOF * i] + gdt * a_s[j];
+            let w = step.v_tilde[DOF * i + 1] + gdt * a_s[j + 1];
+            let b = geom.basis(i);
+            [b[0][0] * u + b[0][1] * w, b[1][0] * u + b[1][1] * w]
+        };
+        contacts.clear();
+        self.state.footprint().contacts_with(
+            geom,
+            &self.state.on_road.road,
+            placement,
+            &node_q,
+            &node_v,
+            &self.elements,
+            contacts,
+        );
+        self.phi(contacts, phi);
+        phi.iter_mut().zip(&self.phi_static).for_each(|(p, s)| *p -= s);
+        let nz: Vec<usize> = (0..m).filter(|&j| phi[j] != 0.0).collect();
+        (0..m).map(|i| a_s[i] - a0[i] - nz.iter().map(|&j| g[i * m + j] * phi[j]).sum::<f64>()).collect()
+    }
+}
+
+impl RoadState {
+    /// The footprint contact of this state.
+    pub fn footprint(&self) -> &crate::contact::Footprint {
+        &self.on_road.footprint
+    }
+}
+
+/// LU factors of a small dense matrix (row-major), partial pivoting.
+struct DenseLu {
+    n: usize,
+    lu: Vec<f64>,
+    piv: Vec<usize>,
+}
+
+impl DenseLu {
+    fn factor(mut a: Vec<f64>, n: usize) -> Result<Self> {
+        let mut piv = Vec::with_capacity(n);
+        for c in 0..n {
+            let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs())).unwrap_or(c);
+            if !(a[p * n + c].abs() > 0.0 && a[p * n + c].is_finite()) {
+                return Err(Error::Linalg("the footprint contact's capacitance matrix is singular".into()));
+            }
+            piv.push(p);
+            if p != c {
+                for j in 0..n {
+                    a.swap(c * n + j, p * n + j);
+                }
+            }
+            let d = 1.0 / a[c * n + c];
+            for i in c + 1..n {
+                let f = a[i * n + c] * d;
+                a[i * n + c] = f;
+                if f != 0.0 {
+                    for j in c + 1..n {
+                        a[i * n + j] -= f * a[c * n + j];
+                    }
+                }
+            }
+        }
+        Ok(Self { n, lu: a, piv })
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        let (n, a) = (self.n, &self.lu);
+        for c in 0..n {
+            b.swap(c, self.piv[c]);
+            for i in c + 1..n {
+                b[i] -= a[i * n + c] * b[c];
+            }
+        }
+        for c in (0..n).rev() {
+            let mut s = b[c];
+            for j in c + 1..n {
+                s -= a[c * n + j] * b[j];
+            }
+            b[c] = s / a[c * n + c];
+        }
+    }
+}
+
+/// A capacitance factorisation kept for the active set and contact Jacobian it was made for.
+struct Capacitance {
+    act: Vec<usize>,
+    phi: Vec<f64>,
+    lu: Arc<DenseLu>,
+}
+
+impl StepData {
+    /// The factorisation for (act, phi): a kept one if both repeat exactly, else `make`'s.
+    fn capacitance(&self, act: &[usize], phi: &[f64], make: impl FnOnce() -> Result<DenseLu>) -> Result<Arc<DenseLu>> {
+        {
+            let kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+            if let Some(c) = kept.iter().find(|c| c.act == act && c.phi == phi) {
+                return Ok(c.lu.clone());
+            }
+        }
+        let lu = Arc::new(make()?);
+        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
+        if kept.len() >= 8 {
+            kept.remove(0);
+        }
+        kept.push(Capacitance { act: act.to_vec(), phi: phi.to_vec(), lu: lu.clone() });
+        Ok(lu)
+    }
+}
+
+impl LinearSystem for FootprintRing {
+    type Inputs = RingInputs;
+    type Outputs = FootprintOutputs;
+
+    fn dim(&self) -> usize {
+        self.ring.dim()
+    }
+    fn mass(&self) -> &[f64] {
+        self.ring.mass()
+    }
+    fn damping_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.ring.damping_mul_add(mode, s, x, y)
+    }
+    fn stiffness_mul_add(&self, mode: u8, s: f64, x: &[f64], y: &mut [f64]) {
+        self.ring.stiffness_mul_add(mode, s, x, y)
+    }
+    fn internal_force_add(&self, mode: u8, s: f64, u: &[f64], v: &[f64], y: &mut [f64]) {
+        self.ring.internal_force_add(mode, s, u, v, y)
+    }
+    fn forcing_add(&self, mode: u8, s: f64, inputs: &RingInputs, y: &mut [f64]) {
+        self.ring.forcing_add(mode, s, inputs, y)
+    }
+    fn velocity_impulse(&self, mode: u8, delta: &RingInputs, dv: &mut [f64]) -> bool {
+        self.ring.velocity_impulse(mode, delta, dv)
+    }
+    fn jump(&self, mode: u8, from: &RingInputs, to: &RingInputs, v: &mut [f64], a: &mut [f64]) {
+        self.ring.jump(mode, from, to, v, a)
+    }
+    fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
+        self.ring.factorise(mode, a, b, c)
+    }
+    fn check_state(&self, u: &[f64], inputs: &RingInputs) -> Result<()> {
+        self.ring.check_state(u, inputs)
+    }
+
+    fn outputs(&self, st: &IntegratorState<RingInputs>) -> FootprintOutputs {
+        let mut ring = self.ring.outputs(st);
+        let contacts = self.contacts(st.time, &st.u, &st.v);
+        let g = &self.state.geometry;
+        let contact_force = footprint::total_force(g, &contacts);
+        ring.contact_force = contact_force[1];
+        let max_penetration = contacts.iter().fold(0.0f64, |m, f| m.max(f.penetration));
+        FootprintOutputs { ring, contact_force, active_points: contacts.len(), max_penetration }
+    }
+
+    fn end_of_step(&self, step: &EndOfStep<'_, RingInputs>, factor: &dyn Solve, a: &mut [f64]) -> Result<()> {
+        if step.alpha_f != 0.0 {
+            return Err(Error::Invalid(
+                "the footprint contact is integrated with Newmark's method only (generalised-alpha weights the forces \
+                 at t_{n+1-alpha_f})"
+                    .into(),
+            ));
+        }
+        let data = self.step_data(step.dt, factor)?;
+        let m = self.candidate_dofs();
+        let (bdt2, gdt) = (step.beta * step.dt * step.dt, step.gamma * step.dt);
+        let g_geom = &self.state.geometry;
+        let q = &self.state.q;
+        let a0: Vec<f64> = (0..m).map(|j| a[self.dof(j)]).collect();
+        let mut a_s = a0.clone();
+        let mut phi = vec![0.0; m];
+        let mut dphi = vec![0.0; m];
+        let placement = self.placement(step.time);
+        let road = &self.state.on_road.road;
+        let fp = self.state.footprint();
+        let tol = 1e-10 * g_geom.offset;
+        let mut contacts = Vec::new();
+        let g = &data.g;
+        let mut rho = self.contact_residual(step, g, &a0, &a_s, &placement, &mut contacts, &mut phi);
+        let norm = |r: &[f64]| r.iter().fold(0.0f64, |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) });
+        let mut trial_contacts = Vec::new();
+        let mut trial_phi = vec![0.0; m];
+        for it in 0..=MAX_CONTACT_ITERATIONS {
+            // Converged when the balance holds for the active set of the iterate itself.
+            let size = norm(&rho) * bdt2;
+            if size <= tol {
+                break;
+            }
+            if it == MAX_CONTACT_ITERATIONS || !size.is_finite() {
+                return Err(Error::Invalid(format!(
+                    "the footprint contact did not settle within {MAX_CONTACT_ITERATIONS} iterations in the step to t = {} s \
+                     (active points {}, largest penetration {:.3e} m of the {:.3e} m tread layer, last residual {size:.3e} m): \
+                     shorten the step, or soften the road (a penetration through the layer puts the ring's fibre inside the \
+                     road, where the road's normal jumps)",
+                    step.time,
+                    contacts.len(),
+                    contacts.iter().fold(0.0f64, |m, f| m.max(f.penetration)),
+                    g_geom.offset
+                )));
+            }
+            // The active dofs (both dofs of every node an active point touches), in candidate
+            // numbering, sorted.
+            let mut act: Vec<usize> = Vec::new();
+            for f in &contacts {
+                let (a1, b1) = g_geom.element_nodes(f.index / g_geom.points);
+                for node in [a1, b1] {
+                    let j = 2 * self.local[node];
+                    if let Err(k) = act.binary_search(&j) {
+                        act.insert(k, j);
+                    }
+                }
+            }
+            let ma = 2 * act.len();
+            let pos = |j: usize| 2 * act.binary_search(&j).unwrap_or(0);
+            // Phi_AA = beta dt^2 dphi/du + gamma dt dphi/dv on the active dofs.
+            let mut big_phi = vec![0.0; ma * ma];
+            for f in &contacts {
+                for (d, s) in [(&f.dforce_dposition, bdt2), (&f.dforce_dvelocity, gdt)] {
+                    footprint::for_each_block(g_geom, f, d, |r, c, blk| {
+                        let (ri, ci) = (pos(2 * self.local[r]), pos(2 * self.local[c]));
+                        for x in 0..2 {
+                            for y in 0..2 {
+                                big_phi[(ri + x) * ma + ci + y] += s * blk[x][y];
+                            }
+                        }
+                    });
+                }
+            }
+            let gl = |k: usize| act[k / 2] + k % 2; // active index -> candidate index
+            // Phi_AA is block-tridiagonal: its non-zeros row by row.
+            let nonzeros: Vec<Vec<usize>> =
+                (0..ma).map(|r| (0..ma).filter(|&k| big_phi[r * ma + k] != 0.0).collect()).collect();
+            // (I - Phi_AA G_AA) psi = -Phi_AA rho_A; the factorisation is reused while Phi_AA
+            // repeats exactly (a steady footprint), which gives the same numbers as a new one.
+            let lu = data.capacitance(&act, &big_phi, || {
+                let mut lhs = vec![0.0; ma * ma];
+                for r in 0..ma {
+                    for c in 0..ma {
+                        let s: f64 = nonzeros[r].iter().map(|&k| big_phi[r * ma + k] * g[gl(k) * m + gl(c)]).sum();
+                        lhs[r * ma + c] = f64::from(u8::from(r == c)) - s;
+                    }
+                }
+                DenseLu::factor(lhs, ma)
+            })?;
+            let mut psi: Vec<f64> =
+                (0..ma).map(|r| -nonzeros[r].iter().map(|&k| big_phi[r * ma + k] * rho[gl(k)]).sum::<f64>()).collect();
+            lu.solve(&mut psi);
+            // delta = -rho + G_{:,A} psi.
+            for i in 0..m {
+                let row = &g[i * m..(i + 1) * m];
+                let mut s = -rho[i];
+                for (k, p) in psi.iter().enumerate() {
+                    s += row[gl(k)] * p;
+                }
+                dphi[i] = s;
+            }
+            // Backtracking on the residual's max-norm: a full step unless it fails to reduce it
+            // (an edge point whose damping force changes sign can make the active set cycle).
+            let r0 = norm(&rho);
+            let mut t = 1.0;
+            loop {
+                let a_try: Vec<f64> = a_s.iter().zip(&dphi).map(|(x, d)| x + t * d).collect();
+                let rho_try =
+                    self.contact_residual(step, g, &a0, &a_try, &placement, &mut trial_contacts, &mut trial_phi);
+                if norm(&rho_try) < (1.0 - 1e-4 * t) * r0 || t < 1.0 / 64.0 {
+                    a_s = a_try;
+                    rho = rho_try;
+                    std::mem::swap(&mut contacts, &mut trial_contacts);
+                    std::mem::swap(&mut phi, &mut trial_phi);
+                    break;
+                }
+                t *= 0.5;
+            }
+        }
+        // a = a0 + Z (phi - phi_s).
+        for (j, col) in data.z.iter().enumerate() {
+            if phi[j] != 0.0 {
+                a.iter_mut().zip(col).for_each(|(x, z)| *x += z * phi[j]);
+            }
+        }
+        // The border of the candidate zone must stay out of contact.
+        let mut outside = Vec::new();
+        let total = |i: usize| {
+            let a1 = g_geom.node_vector(q, i);
+            let b1 = g_geom.node_vector(step.u_tilde, i);
+            [a1[0] + b1[0], a1[1] + b1[1]]
+        };
+        fp.contacts_with(g_geom, road, &placement, &total, &|_| [0.0; 2], &self.border, &mut outside);
+        if !outside.is_empty() {
+            return Err(Error::Invalid(format!(
+                "the road touches the ring outside the contact zone prepared for it (element {}) at t = {} s: \
+                 the road rises too far above its level at the start",
+                outside[0].index / g_geom.points,
+                step.time
+            )));
+        }
+        Ok(())
+    }
+}
