@@ -10,7 +10,7 @@ use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Arg, ArgMatches, Args, Command, FromArgMatches};
 use ringtire::ring::params::fmt_num;
 use ringtire::{Base, Damping, NewtonOptions, ParamSpec, Ring, RingParams, Scheme, StationaryState, spec};
-use ringtire_vehicle::{QuarterCarParams, RandomRoad, RoadProfile};
+use ringtire_vehicle::{Cleat, QuarterCarParams, RandomRoad, RoadProfile};
 
 /// The descriptive long names the flags of the physics parameters also answer to.
 pub const ALIASES: &[(&str, &[&str])] = &[
@@ -25,6 +25,9 @@ pub const ALIASES: &[(&str, &[&str])] = &[
     ("betaK", &["beta-k"]),
     ("kContact", &["k-contact"]),
     ("cContact", &["c-contact"]),
+    ("kFootprint", &["k-footprint"]),
+    ("cFootprint", &["c-footprint"]),
+    ("contactPoints", &["contact-points"]),
 ];
 
 /// The flag `--NAME` of a physics parameter: the table's default, unit (as the value's name) and
@@ -435,13 +438,84 @@ impl CarArgs {
     }
 }
 
+spec_group!(
+    /// The footprint contact: the tread layer between the ring and the road (`ringtire
+    /// footprint`, `ringtire cleat`).
+    FootprintArgs, "Footprint contact (the tread layer between the ring and the road)", {
+        stiffness: spec::K_FOOTPRINT,
+        damping: spec::C_FOOTPRINT,
+        points: spec::CONTACT_POINTS,
+    }
+);
+
+impl FootprintArgs {
+    /// The contact, validated.
+    pub fn footprint(&self) -> Result<ringtire::contact::Footprint, String> {
+        let f = ringtire::contact::Footprint {
+            stiffness: self.stiffness,
+            damping: self.damping,
+            points: self.points as usize,
+        };
+        f.validate().map_err(|e| e.to_string())?;
+        Ok(f)
+    }
+}
+
+/// A rectangular cleat across the road (its two top corners optionally rounded).
+#[derive(Args, Debug, Clone)]
+pub struct CleatArgs {
+    /// Cleat height, m (> 0, below the ring's radius R).
+    #[arg(long, help_heading = ROAD_HEADING, value_name = "m", default_value_t = 0.01, allow_negative_numbers = true)]
+    pub cleat_height: f64,
+    /// Cleat length along the road, m (> 0).
+    #[arg(long, help_heading = ROAD_HEADING, value_name = "m", default_value_t = 0.02, allow_negative_numbers = true)]
+    pub cleat_length: f64,
+    /// Radius of the arcs rounding the cleat's two top corners, m (0: sharp; at most half the
+    /// length and at most the height).
+    #[arg(long, help_heading = ROAD_HEADING, value_name = "m", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub edge_radius: f64,
+    /// Road coordinate of the cleat's front face, m (the wheel centre starts at s = 0 and rolls
+    /// towards +s) [default: `cleat`: 0.3; `footprint`: the cleat centred under the wheel].
+    #[arg(long, help_heading = ROAD_HEADING, value_name = "m", allow_negative_numbers = true)]
+    pub cleat_start: Option<f64>,
+}
+
+impl CleatArgs {
+    /// The cleat, validated for a ring of radius `radius` (its height must stay below it); its
+    /// front face at --cleat-start or `default_start`.
+    pub fn cleat(&self, default_start: f64, radius: f64) -> Result<Cleat, String> {
+        let h = self.cleat_height;
+        if h.is_finite() && h >= radius {
+            return Err(format!(
+                "--cleat-height = {h} m is outside the allowed range (0, {radius}) m (below the ring's radius R = {radius} m)"
+            ));
+        }
+        let c = Cleat {
+            height: h,
+            length: self.cleat_length,
+            edge_radius: self.edge_radius,
+            start: self.cleat_start.unwrap_or(default_start),
+        };
+        c.validate().map_err(|e| e.to_string())?;
+        Ok(c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn every_alias_belongs_to_a_parameter_of_the_table() {
-        let damping_and_contact = [&spec::ALPHA_M, &spec::BETA_K, &spec::K_CONTACT, &spec::C_CONTACT];
+        let damping_and_contact = [
+            &spec::ALPHA_M,
+            &spec::BETA_K,
+            &spec::K_CONTACT,
+            &spec::C_CONTACT,
+            &spec::K_FOOTPRINT,
+            &spec::C_FOOTPRINT,
+            &spec::CONTACT_POINTS,
+        ];
         let names: Vec<&str> = RingParams::SPECS.iter().chain(&damping_and_contact).map(|s| s.name).collect();
         for (name, _) in ALIASES {
             assert!(names.contains(name), "alias of unknown parameter {name}");

@@ -39,6 +39,8 @@ enum Command {
     FrfMap(cmd::frf_map::Args),
     Road(cmd::road::Args),
     Coupled(cmd::coupled::Args),
+    Footprint(cmd::footprint::Args),
+    Cleat(cmd::cleat::Args),
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -51,6 +53,8 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::FrfMap(a) => cmd::frf_map::run(a),
         Command::Road(a) => cmd::road::run(a),
         Command::Coupled(a) => cmd::coupled::run(a),
+        Command::Footprint(a) => cmd::footprint::run(a),
+        Command::Cleat(a) => cmd::cleat::run(a),
     }
 }
 

@@ -16,6 +16,8 @@
 //! | [`FrfFigure`] | Figs. 10, 13, 14 | magnitude (dB) and phase of the wheel-centre force per unit base force, several speeds |
 //! | [`CampbellFigure`] | Figs. 11-12 | eigenfrequencies against the rotation speed, with the road speed |
 //! | [`FrfMapFigure`] | Fig. 15 | the vertical wheel-centre response in dB over frequency and speed |
+//! | [`FootprintFigure`] | | the ring on the road (footprint contact): the deformed ring, a close-up of the patch, the contact pressure |
+//! | [`CleatFigure`] | | the cleat test: forces on the fixed axle and the base node's displacement against the road position |
 
 use std::path::{Path, PathBuf};
 
@@ -23,7 +25,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 mod campbell;
+mod cleat;
 mod compute;
+mod footprint;
 mod frf;
 mod map;
 mod modes;
@@ -31,6 +35,8 @@ mod shape;
 mod util;
 
 pub use campbell::{CampbellFigure, CampbellPanel};
+pub use cleat::{CleatCurve, CleatFigure};
+pub use footprint::FootprintFigure;
 pub use frf::{FrfCurve, FrfFigure};
 pub use map::FrfMapFigure;
 pub use modes::{ModeGroup, ModeShapesFigure};

@@ -160,6 +160,13 @@ impl Geometry {
         [[er[0], et[0]], [er[1], et[1]]]
     }
 
+    /// The lowest reference height (z of R u_R) over element l: at its end nearer the base.
+    #[inline]
+    pub fn reference_z_min(&self, l: usize) -> f64 {
+        let (a, b) = self.element_nodes(l);
+        (self.R * self.er[a][1]).min(self.R * self.er[b][1])
+    }
+
     /// The two nodes of element l.
     #[inline]
     pub fn element_nodes(&self, l: usize) -> (usize, usize) {
@@ -226,9 +233,19 @@ impl Footprint {
         let nn = [[n[0] * n[0], n[0] * n[1]], [n[1] * n[0], n[1] * n[1]]];
         // The normal's turn at a corner, force / distance, bounded where the neutral fibre nears
         // the corner (the exact term grows without bound there; the bound only slows Newton).
-        let turn = if c.at_vertex && c.distance > 0.0 { force / c.distance.max(0.25 * g.offset) } else { 0.0 };
+        let reach = if c.at_vertex && c.distance > 0.0 { 1.0 / c.distance.max(0.25 * g.offset) } else { 0.0 };
+        let turn = force * reach;
+        // The rate -n . V changes too as the normal turns: d(rate)/dP = -(I - n n') V / distance,
+        // with V's part along the surface.
+        let vn = n[0] * v[0] + n[1] * v[1];
+        let v_along = [v[0] - vn * n[0], v[1] - vn * n[1]];
+        let drate = [-reach * v_along[0], -reach * v_along[1]];
         let dforce_dposition = std::array::from_fn(|a| {
-            std::array::from_fn(|b| -dlambda * nn[a][b] + turn * (f64::from(u8::from(a == b)) - nn[a][b]))
+            std::array::from_fn(|b| {
+                -dlambda * nn[a][b]
+                    + turn * (f64::from(u8::from(a == b)) - nn[a][b])
+                    + self.damping * ramp * n[a] * drate[b]
+            })
         });
         let dforce_dvelocity = std::array::from_fn(|a| std::array::from_fn(|b| -self.damping * ramp * nn[a][b]));
         Some(PointForce { index: p, position, penetration, force, normal: n, dforce_dposition, dforce_dvelocity })
@@ -264,9 +281,16 @@ impl Footprint {
         elements: &[usize],
         out: &mut Vec<PointForce>,
     ) {
+        let top = road.height_range().0;
         for &l in elements {
             let (a, b) = g.element_nodes(l);
             let (dl, dr) = (displacement(a), displacement(b));
+            // Every point of the element lies above the lower of its ends' reference heights plus
+            // the lower of their vertical displacements: skip it if that is out of the road's reach.
+            let lowest = g.reference_z_min(l) + dl[1].min(dr[1]);
+            if placement.height + lowest - top > g.offset {
+                continue;
+            }
             let (vl, vr) = (velocity(a), velocity(b));
             for k in 0..g.points {
                 let p = l * g.points + k;

@@ -13,6 +13,11 @@ use crate::error::{Error, Result};
 pub struct RoadCurve {
     s: Vec<f64>,
     z: Vec<f64>,
+    /// The highest and lowest z.
+    top: f64,
+    bottom: f64,
+    /// Whether the polyline turns at each vertex.
+    corner: Vec<bool>,
 }
 
 /// The point of the road curve nearest to a point P = (s, z), with the signed distance.
@@ -33,7 +38,7 @@ pub struct ClosestPoint {
 impl RoadCurve {
     /// A flat road at height 0.
     pub fn flat() -> Self {
-        Self { s: vec![0.0], z: vec![0.0] }
+        Self { s: vec![0.0], z: vec![0.0], top: 0.0, bottom: 0.0, corner: vec![false] }
     }
 
     /// A tabulated profile. `s` must be finite and non-decreasing (at most two vertices at one s,
@@ -68,7 +73,10 @@ impl RoadCurve {
                 )));
             }
         }
-        Ok(Self { s, z })
+        let (top, bottom) = z.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(hi, lo), &v| (hi.max(v), lo.min(v)));
+        let mut road = Self { s, z, top, bottom, corner: Vec::new() };
+        road.corner = (0..road.s.len()).map(|k| road.turns_at(k)).collect();
+        Ok(road)
     }
 
     /// The vertices' positions s, m.
@@ -83,7 +91,7 @@ impl RoadCurve {
 
     /// The highest and lowest point, m.
     pub fn height_range(&self) -> (f64, f64) {
-        self.z.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(hi, lo), &z| (hi.max(z), lo.min(z)))
+        (self.top, self.bottom)
     }
 
     /// The height of the road surface at s (linear between vertices; at a vertical wall the
@@ -116,6 +124,10 @@ impl RoadCurve {
     /// it, or `None` if there is none and P is above the road. Below the road the nearest point
     /// is always found (the search widens to the surface above P).
     pub fn closest(&self, s: f64, z: f64, radius: f64) -> Option<ClosestPoint> {
+        // Far above the highest point: nothing within the radius.
+        if z - self.top > radius {
+            return None;
+        }
         let surface = self.height(s);
         let below = z < surface;
         let r = if below { radius.max(surface - z) } else { radius };
@@ -149,7 +161,7 @@ impl RoadCurve {
                 }
             }
             // The vertex itself: a corner unless the road is straight through it.
-            consider([self.s[k], self.z[k]], self.is_corner(k));
+            consider([self.s[k], self.z[k]], self.corner[k]);
             k += 1;
         }
         let (d2, c, at_vertex) = best?;
@@ -171,7 +183,7 @@ impl RoadCurve {
 
     /// Whether the polyline turns at vertex k (the end vertices turn from the level
     /// continuation).
-    fn is_corner(&self, k: usize) -> bool {
+    fn turns_at(&self, k: usize) -> bool {
         let n = self.s.len();
         let dir = |a: usize, b: usize| [self.s[b] - self.s[a], self.z[b] - self.z[a]];
         let before = if k == 0 { [1.0, 0.0] } else { dir(k - 1, k) };

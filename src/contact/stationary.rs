@@ -461,7 +461,9 @@ impl Solver<'_> {
             }
             let small = res <= opts.tol_residual * self.scale && increment <= opts.tol_increment;
             let floor = increment <= opts.tol_increment && res <= 1e-9 * self.scale;
-            if !changed && (small || floor) {
+            // The residual is that of the iterate's own active set: small means consistent (a point
+            // at the patch edge may still enter or leave with a vanishing force).
+            if small || (floor && !changed) {
                 return Ok((it, ev, res));
             }
             if it == max_it {

@@ -5,15 +5,17 @@
 //! M a + (C + D) v + K u = f(inputs) + E (phi(q_s + u, v, t) - phi_s), with phi the nodal contact
 //! forces of the candidate nodes (the lower part of the ring, selected by E) and phi_s their
 //! stationary value. With the step's effective matrix A factorised once per step size
-//! (without contact), the new acceleration is a = a0 + Z (phi(a) - phi_s), a0 = A^-1 rhs and
-//! Z = A^-1 E (its columns computed once per step size). Restricted to the candidate dofs
-//! S this is a small system, a_S = a0_S + G (phi(a_S) - phi_s) with G = E' A^-1 E, solved by
+//! (without contact), the new acceleration is a = a0 + A^-1 E (phi(a) - phi_s), a0 = A^-1 rhs.
+//! Restricted to the candidate dofs S this is a small system, a_S = a0_S + G (phi(a_S) - phi_s)
+//! with G = E' A^-1 E (computed once per step size, one solve per candidate dof), solved by
 //! semi-smooth Newton: the active set and the normals at each iterate, the Newton matrix
 //! I - G Phi (Phi = beta dt^2 dphi/du + gamma dt dphi/dv, non-zero on the active nodes only)
-//! reduced by the capacitance form to the active dofs. The step is accepted when the active
-//! set repeats and the increment is at round-off level; then a = a0 + Z (phi - phi_s), one
-//! product over the candidate columns. No factorisation of the full matrix after the first step
-//! of a step size, whatever the active set.
+//! reduced by the capacitance form to the active dofs, its factorisation kept for the step's
+//! next iterations while the active dofs repeat and the iterations converge fast (a chord
+//! iteration), a backtracking line search on the residual. The step is accepted when the
+//! residual stands for less than 1e-8 of the tread layer in displacement; then
+//! a = a0 + A^-1 E (phi - phi_s), one more solve. No factorisation of the full matrix after the
+//! first step of a step size, whatever the active set.
 #![allow(non_snake_case)]
 
 use std::sync::{Arc, Mutex};
@@ -46,13 +48,10 @@ pub struct FootprintRing {
     cache: Mutex<Vec<Arc<StepData>>>,
 }
 
-/// Per step size: Z = A^-1 E (column j: candidate dof j) and G = E' Z.
+/// Per step size: G = E' A^-1 E, the block of A^-1 on the candidate dofs (row-major).
 struct StepData {
     dt: f64,
-    z: Vec<Vec<f64>>,
     g: Vec<f64>,
-    /// Capacitance factorisations of recent active sets.
-    kept: Mutex<Vec<Capacitance>>,
 }
 
 /// The outputs: the ring's, and the contact's.
@@ -165,20 +164,17 @@ impl FootprintRing {
         }
         let n = self.ring.dim();
         let m = self.candidate_dofs();
-        let mut z = Vec::with_capacity(m);
+        let mut g = vec![0.0; m * m];
+        let mut col = vec![0.0; n];
         for j in 0..m {
-            let mut col = vec![0.0; n];
+            col.iter_mut().for_each(|x| *x = 0.0);
             col[self.dof(j)] = 1.0;
             factor.solve_in_place(&mut col)?;
-            z.push(col);
-        }
-        let mut g = vec![0.0; m * m];
-        for j in 0..m {
             for i in 0..m {
-                g[i * m + j] = z[j][self.dof(i)];
+                g[i * m + j] = col[self.dof(i)];
             }
         }
-        let d = Arc::new(StepData { dt, z, g, kept: Mutex::new(Vec::new()) });
+        let d = Arc::new(StepData { dt, g });
         if cache.len() >= 6 {
             cache.remove(0);
         }
@@ -319,30 +315,12 @@ impl DenseLu {
     }
 }
 
-/// A capacitance factorisation kept for the active set and contact Jacobian it was made for.
-struct Capacitance {
+/// The Newton matrix's factorisation within a step, for the active dofs it was made for, with
+/// the non-zeros (column, value) of each row of Phi_AA.
+struct Held {
     act: Vec<usize>,
-    phi: Vec<f64>,
-    lu: Arc<DenseLu>,
-}
-
-impl StepData {
-    /// The factorisation for (act, phi): a kept one if both repeat exactly, else `make`'s.
-    fn capacitance(&self, act: &[usize], phi: &[f64], make: impl FnOnce() -> Result<DenseLu>) -> Result<Arc<DenseLu>> {
-        {
-            let kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
-            if let Some(c) = kept.iter().find(|c| c.act == act && c.phi == phi) {
-                return Ok(c.lu.clone());
-            }
-        }
-        let lu = Arc::new(make()?);
-        let mut kept = self.kept.lock().unwrap_or_else(|e| e.into_inner());
-        if kept.len() >= 8 {
-            kept.remove(0);
-        }
-        kept.push(Capacitance { act: act.to_vec(), phi: phi.to_vec(), lu: lu.clone() });
-        Ok(lu)
-    }
+    nonzeros: Vec<Vec<(usize, f64)>>,
+    lu: DenseLu,
 }
 
 impl LinearSystem for FootprintRing {
@@ -404,19 +382,24 @@ impl LinearSystem for FootprintRing {
         let g_geom = &self.state.geometry;
         let q = &self.state.q;
         let a0: Vec<f64> = (0..m).map(|j| a[self.dof(j)]).collect();
-        let mut a_s = a0.clone();
         let mut phi = vec![0.0; m];
+        let mut a_s = a0.clone();
         let mut dphi = vec![0.0; m];
         let placement = self.placement(step.time);
         let road = &self.state.on_road.road;
         let fp = self.state.footprint();
-        let tol = 1e-10 * g_geom.offset;
+        // Converged when the displacement the residual stands for, beta dt^2 rho, is below 1e-8 of
+        // the tread layer (0.05 nm for e = 10 mm): Newton converges quadratically, the next
+        // correction would be at round-off.
+        let tol = 1e-8 * g_geom.offset;
         let mut contacts = Vec::new();
         let g = &data.g;
         let mut rho = self.contact_residual(step, g, &a0, &a_s, &placement, &mut contacts, &mut phi);
         let norm = |r: &[f64]| r.iter().fold(0.0f64, |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) });
         let mut trial_contacts = Vec::new();
         let mut trial_phi = vec![0.0; m];
+        let mut held: Option<Held> = None;
+        let mut fast = false;
         for it in 0..=MAX_CONTACT_ITERATIONS {
             // Converged when the balance holds for the active set of the iterate itself.
             let size = norm(&rho) * bdt2;
@@ -447,47 +430,55 @@ impl LinearSystem for FootprintRing {
                     }
                 }
             }
-            let ma = 2 * act.len();
-            let pos = |j: usize| 2 * act.binary_search(&j).unwrap_or(0);
-            // Phi_AA = beta dt^2 dphi/du + gamma dt dphi/dv on the active dofs.
-            let mut big_phi = vec![0.0; ma * ma];
-            for f in &contacts {
-                for (d, s) in [(&f.dforce_dposition, bdt2), (&f.dforce_dvelocity, gdt)] {
-                    footprint::for_each_block(g_geom, f, d, |r, c, blk| {
+            let gl = |act: &[usize], k: usize| act[k / 2] + k % 2; // active index -> candidate index
+            // The Newton matrix's factorisation is kept for the next iteration of this step while
+            // the active dofs repeat and the last iteration converged fast (a chord iteration:
+            // the corner normals turn a little between iterations); otherwise it is made anew
+            // from Phi_AA = beta dt^2 dphi/du + gamma dt dphi/dv on the active dofs.
+            if held.as_ref().is_none_or(|h| h.act != act || !fast) {
+                let ma = 2 * act.len();
+                let pos = |j: usize| 2 * act.binary_search(&j).unwrap_or(0);
+                let mut big_phi = vec![0.0; ma * ma];
+                for f in &contacts {
+                    let d: [[f64; 2]; 2] = std::array::from_fn(|x| {
+                        std::array::from_fn(|y| bdt2 * f.dforce_dposition[x][y] + gdt * f.dforce_dvelocity[x][y])
+                    });
+                    footprint::for_each_block(g_geom, f, &d, |r, c, blk| {
                         let (ri, ci) = (pos(2 * self.local[r]), pos(2 * self.local[c]));
                         for x in 0..2 {
                             for y in 0..2 {
-                                big_phi[(ri + x) * ma + ci + y] += s * blk[x][y];
+                                big_phi[(ri + x) * ma + ci + y] += blk[x][y];
                             }
                         }
                     });
                 }
-            }
-            let gl = |k: usize| act[k / 2] + k % 2; // active index -> candidate index
-            // Phi_AA is block-tridiagonal: its non-zeros row by row.
-            let nonzeros: Vec<Vec<usize>> =
-                (0..ma).map(|r| (0..ma).filter(|&k| big_phi[r * ma + k] != 0.0).collect()).collect();
-            // (I - Phi_AA G_AA) psi = -Phi_AA rho_A; the factorisation is reused while Phi_AA
-            // repeats exactly (a steady footprint), which gives the same numbers as a new one.
-            let lu = data.capacitance(&act, &big_phi, || {
+                // Phi_AA is block-tridiagonal: its non-zeros row by row.
+                let nonzeros: Vec<Vec<(usize, f64)>> = (0..ma)
+                    .map(|r| {
+                        (0..ma).filter(|&k| big_phi[r * ma + k] != 0.0).map(|k| (k, big_phi[r * ma + k])).collect()
+                    })
+                    .collect();
+                // (I - Phi_AA G_AA) psi = -Phi_AA rho_A.
                 let mut lhs = vec![0.0; ma * ma];
-                for r in 0..ma {
+                for (r, row) in nonzeros.iter().enumerate() {
                     for c in 0..ma {
-                        let s: f64 = nonzeros[r].iter().map(|&k| big_phi[r * ma + k] * g[gl(k) * m + gl(c)]).sum();
+                        let gc = gl(&act, c);
+                        let s: f64 = row.iter().map(|&(k, v)| v * g[gl(&act, k) * m + gc]).sum();
                         lhs[r * ma + c] = f64::from(u8::from(r == c)) - s;
                     }
                 }
-                DenseLu::factor(lhs, ma)
-            })?;
+                held = Some(Held { lu: DenseLu::factor(lhs, ma)?, act: act.clone(), nonzeros });
+            }
+            let h = held.as_ref().expect("made above");
             let mut psi: Vec<f64> =
-                (0..ma).map(|r| -nonzeros[r].iter().map(|&k| big_phi[r * ma + k] * rho[gl(k)]).sum::<f64>()).collect();
-            lu.solve(&mut psi);
+                h.nonzeros.iter().map(|row| -row.iter().map(|&(k, v)| v * rho[gl(&act, k)]).sum::<f64>()).collect();
+            h.lu.solve(&mut psi);
             // delta = -rho + G_{:,A} psi.
             for i in 0..m {
                 let row = &g[i * m..(i + 1) * m];
                 let mut s = -rho[i];
                 for (k, p) in psi.iter().enumerate() {
-                    s += row[gl(k)] * p;
+                    s += row[gl(&act, k)] * p;
                 }
                 dphi[i] = s;
             }
@@ -499,7 +490,9 @@ impl LinearSystem for FootprintRing {
                 let a_try: Vec<f64> = a_s.iter().zip(&dphi).map(|(x, d)| x + t * d).collect();
                 let rho_try =
                     self.contact_residual(step, g, &a0, &a_try, &placement, &mut trial_contacts, &mut trial_phi);
-                if norm(&rho_try) < (1.0 - 1e-4 * t) * r0 || t < 1.0 / 64.0 {
+                let r1 = norm(&rho_try);
+                if r1 < (1.0 - 1e-4 * t) * r0 || t < 1.0 / 64.0 {
+                    fast = t == 1.0 && r1 < 1e-2 * r0;
                     a_s = a_try;
                     rho = rho_try;
                     std::mem::swap(&mut contacts, &mut trial_contacts);
@@ -509,11 +502,14 @@ impl LinearSystem for FootprintRing {
                 t *= 0.5;
             }
         }
-        // a = a0 + Z (phi - phi_s).
-        for (j, col) in data.z.iter().enumerate() {
-            if phi[j] != 0.0 {
-                a.iter_mut().zip(col).for_each(|(x, z)| *x += z * phi[j]);
+        // a = a0 + A^-1 E (phi - phi_s): one more solve with the same factorisation.
+        if phi.iter().any(|&x| x != 0.0) {
+            let mut y = vec![0.0; a.len()];
+            for (j, &f) in phi.iter().enumerate() {
+                y[self.dof(j)] = f;
             }
+            factor.solve_in_place(&mut y)?;
+            a.iter_mut().zip(&y).for_each(|(x, d)| *x += d);
         }
         // The border of the candidate zone must stay out of contact.
         let mut outside = Vec::new();

@@ -12,4 +12,4 @@ pub mod road;
 
 pub use coupled::{CoupledInputs, CoupledOutputs, CoupledRun, RingQuarterCar};
 pub use quarter_car::{QuarterCar, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams};
-pub use road::{RandomRoad, RoadProfile, iso8608_gd_n0};
+pub use road::{Cleat, RandomRoad, RoadProfile, RoadShape, TabulatedRoad, iso8608_gd_n0};

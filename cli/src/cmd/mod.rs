@@ -2,7 +2,9 @@
 //! The argument groups they share are in [`crate::args`] and [`crate::output`].
 
 pub mod campbell;
+pub mod cleat;
 pub mod coupled;
+pub mod footprint;
 pub mod frf;
 pub mod frf_map;
 pub mod modes;
