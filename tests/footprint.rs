@@ -280,7 +280,7 @@ fn cleat_test_rings_at_the_modes_on_the_road() {
     }
 }
 
-/// A cleat narrower than the node spacing (5 mm long, 3 mm high; spacing 14 mm at N = 128) is
+/// A cleat narrower than the node spacing (5 mm long, 5 mm high; spacing 14 mm at N = 128) is
 /// felt smoothly:
 /// the hub force's peak changes by less than 2% between 4 and 16 contact points per element.
 #[test]
@@ -289,7 +289,7 @@ fn narrow_cleat_is_felt_smoothly() {
     let r = ring(128, v / 0.285);
     let mut peaks = Vec::new();
     for pts in [4, 16] {
-        let st = loaded(&r, &on(cleat(0.2, 0.003, 0.005), pts, 0.0));
+        let st = loaded(&r, &on(cleat(0.2, 0.005, 0.005), pts, 0.0));
         let sys = Arc::new(FootprintRing::new(st, Rayleigh { alpha_m: 10.0, beta_k: 2e-5 }, None).unwrap());
         let dt = 1e-4;
         let mut it = Integrator::new(sys, Method::default(), dt, RingInputs::default(), 0.0).unwrap();

@@ -5,9 +5,13 @@
 //! (N s/m^2). At a contact point P of the neutral fibre with signed distance d to the road
 //! curve (positive in the air), the penetration is delta = offset - d and the force per unit
 //! length of ring is
-//!   lambda = kc delta + cc delta' min(1, delta / DAMPING_RAMP),   f = lambda n
-//! while delta > 0 and lambda > 0, else 0 (the damping builds up over the first 0.1 mm, so that
-//! the force is continuous at first touch),
+//!   lambda = kc delta / (1 - (delta / offset)^2) + cc delta' min(1, delta / DAMPING_RAMP),
+//!   f = lambda n
+//! while delta > 0 and lambda > 0, else 0. The layer's stiffness is kc at first touch and grows
+//! without bound as the layer is pressed through (it bottoms out: the neutral fibre stays out of
+//! the road, where the road's normal would jump between faces; beyond 0.99 of the layer the law
+//! continues along its tangent). The damping builds up over the first 0.1 mm, so that the force
+//! is continuous at first touch.
 //! with n the road's outward normal at the point of the road nearest to P (at a cleat's corner,
 //! the corner-to-ring direction), and delta' = -n . V_P the rate of penetration (V_P the point's
 //! velocity relative to the road). Frictionless: no tangential force (a brush law would add a
@@ -224,12 +228,21 @@ impl Footprint {
         // touches while approaching would otherwise feel a force jump at first touch, and no
         // step can be consistent with a jump.
         let ramp = (penetration / DAMPING_RAMP).min(1.0);
-        let force = self.stiffness * penetration + self.damping * rate * ramp;
+        // The tread layer bottoms out: kc delta / (1 - (delta / t)^2), slope kc at first touch,
+        // growing without bound as the layer is pressed through (beyond 0.99 t: its tangent).
+        let (elastic, stiffness) = {
+            let t = g.offset;
+            let r = (penetration / t).min(0.99);
+            let d = 1.0 - r * r;
+            let k_r = self.stiffness * (1.0 + r * r) / (d * d);
+            let at = self.stiffness * r * t / d;
+            (at + k_r * (penetration - r * t), k_r)
+        };
+        let force = elastic + self.damping * rate * ramp;
         if force.is_nan() || force <= 0.0 {
             return None;
         }
-        let dlambda =
-            self.stiffness + if penetration < DAMPING_RAMP { self.damping * rate / DAMPING_RAMP } else { 0.0 };
+        let dlambda = stiffness + if penetration < DAMPING_RAMP { self.damping * rate / DAMPING_RAMP } else { 0.0 };
         let nn = [[n[0] * n[0], n[0] * n[1]], [n[1] * n[0], n[1] * n[1]]];
         // The normal's turn at a corner, force / distance, bounded where the neutral fibre nears
         // the corner (the exact term grows without bound there; the bound only slows Newton).

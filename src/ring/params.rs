@@ -207,12 +207,13 @@ pub mod spec {
         ParamSpec::real("cContact", "Road contact damping (contact = 2)", "N.s/m", 50.0, 0.0, 1e9);
 
     // The footprint contact (`contact::Footprint`): a tread layer between the ring and the road.
-    /// 5e7 N/m^2: a tread rubber layer of modulus about 5 MPa and depth about 8.5 mm over the
-    /// width b = 0.085 m (kc = E_tread b / depth); the load case then presses it by about 0.5 mm
-    /// while the ring deflects by about 1 cm, so the footprint's length is set by the ring.
+    /// 5e7 N/m^2: a tread rubber layer of modulus about 3 MPa over the layer's depth e/2 = 5 mm
+    /// and the width b = 0.085 m (kc = E_tread b / depth = 5.1e7); the load case then presses it
+    /// by about 0.5 mm while the ring deflects by 4.6 mm, so the footprint's length is set by the
+    /// ring.
     pub const K_FOOTPRINT: ParamSpec = ParamSpec::real(
         "kFootprint",
-        "Footprint contact: normal stiffness of the tread layer per unit length of ring; must be > 0",
+        "Footprint contact: normal stiffness of the tread layer (e/2 thick) per unit length of ring at first touch; must be > 0",
         "N/m2",
         5e7,
         0.0,
