@@ -338,3 +338,39 @@ fn bad_input_is_refused_by_name() {
     assert!(RoadCurve::tabulated(vec![0.0, -1.0], vec![0.0, 0.0]).is_err());
     assert!(RoadCurve::tabulated(vec![0.0, 1.0], vec![0.0, f64::NAN]).is_err());
 }
+
+/// The wheel centre moved by the hub inputs over a fixed road: raised slowly by 0.5 mm (over
+/// 0.5 s, three orders of magnitude slower than the first vertical mode) and held, the ring
+/// on the road settles where the stationary state with the axle 0.5 mm higher is.
+#[test]
+fn wheel_centre_moved_by_the_hub_inputs() {
+    let r = ring(128, 100.0);
+    let st = loaded(&r, &OnRoad::flat(Footprint::default()));
+    let h0 = st.loaded_radius();
+    let sys = Arc::new(FootprintRing::new(st, Rayleigh { alpha_m: 10.0, beta_k: 2e-5 }, None).unwrap());
+    let dt = 1e-3;
+    let mut it = Integrator::new(sys, Method::default(), dt, RingInputs::default(), 0.0).unwrap();
+    let lift = 0.5e-3;
+    for k in 1..=1500 {
+        let hub_z = lift * (k as f64 / 500.0).min(1.0);
+        it.advance(dt, &RingInputs { hub_z, ..Default::default() }).unwrap();
+    }
+    let o = it.outputs();
+    let higher = r
+        .stationary_on_road(
+            &OnRoad::flat(Footprint::default()),
+            Control::AxleHeight(h0 + lift),
+            &NewtonOptions::default(),
+        )
+        .unwrap();
+    eprintln!(
+        "contact force {:.3} N, hub force {:.3} N, stationary {:.3} N",
+        o.contact_force[1], o.ring.hub_fz, higher.contact_force[1]
+    );
+    // The linearised ring about the first state against the nonlinear state 0.5 mm higher: the
+    // force falls by k_v * 0.5 mm = 309 N; the two agree within 1% of that fall.
+    let fall = LOAD - higher.contact_force[1];
+    assert!(fall > 0.8 * 618e3 * lift, "{fall}");
+    assert!((o.contact_force[1] - higher.contact_force[1]).abs() < 0.01 * fall, "{:?}", o.contact_force);
+    assert!((o.ring.hub_fz - o.contact_force[1]).abs() < 0.01 * fall, "{} {}", o.ring.hub_fz, o.contact_force[1]);
+}

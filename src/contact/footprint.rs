@@ -26,7 +26,7 @@
 //! exactly and a cleat narrower than the node spacing is felt as it passes between them.
 #![allow(non_snake_case)]
 
-use crate::contact::road::RoadCurve;
+use crate::contact::road::{ClosestPoint, RoadCurve};
 use crate::error::Result;
 use crate::ring::{frame, spec};
 use crate::sparse::DOF;
@@ -217,6 +217,19 @@ impl Footprint {
     ) -> Option<PointForce> {
         let (s, z) = (placement.s + position[0], placement.height + position[1]);
         let c = road.closest(s, z, g.offset)?;
+        self.force_at(g, &c, placement, p, position, velocity)
+    }
+
+    /// The contact at point p whose nearest road point is `c`; `None` without contact.
+    fn force_at(
+        &self,
+        g: &Geometry,
+        c: &ClosestPoint,
+        placement: &Placement,
+        p: usize,
+        position: [f64; 2],
+        velocity: [f64; 2],
+    ) -> Option<PointForce> {
         let penetration = g.offset - c.distance;
         if penetration.is_nan() || penetration <= 0.0 {
             return None;
@@ -313,6 +326,72 @@ impl Footprint {
                 if let Some(f) = self.point_force(g, road, placement, p, position, v) {
                     out.push(f);
                 }
+            }
+        }
+    }
+}
+
+/// Screening of the elements of [`Footprint::contacts_screened`]: per element, a lower bound of
+/// its points' gaps (distance to the road minus the offset, m; at most `margin`), and which to
+/// skip.
+pub struct Screen<'a> {
+    pub margin: f64,
+    pub skip: &'a [bool],
+    pub clearance: &'a mut [f64],
+    /// Whether to write the clearances (else they are left as they are).
+    pub record: bool,
+}
+
+impl Footprint {
+    /// As [`Footprint::contacts_with`], skipping the elements `screen.skip` marks and writing
+    /// (if `screen.record`) for the others their clearance: the smallest gap of their
+    /// points, capped at `screen.margin` (negative in contact). A point's gap changes by no more
+    /// than its displacement, so an element whose clearance exceeds the largest displacement
+    /// since it was measured cannot touch.
+    #[allow(clippy::too_many_arguments)]
+    pub fn contacts_screened(
+        &self,
+        g: &Geometry,
+        road: &RoadCurve,
+        placement: &Placement,
+        displacement: &dyn Fn(usize) -> [f64; 2],
+        velocity: &dyn Fn(usize) -> [f64; 2],
+        elements: &[usize],
+        screen: &mut Screen<'_>,
+        out: &mut Vec<PointForce>,
+    ) {
+        let top = road.height_range().0;
+        for (e, &l) in elements.iter().enumerate() {
+            if screen.skip[e] {
+                continue;
+            }
+            let (a, b) = g.element_nodes(l);
+            let (dl, dr) = (displacement(a), displacement(b));
+            let above = placement.height + g.reference_z_min(l) + dl[1].min(dr[1]) - top - g.offset;
+            if above > screen.margin {
+                if screen.record {
+                    screen.clearance[e] = screen.margin;
+                }
+                continue;
+            }
+            let (vl, vr) = (velocity(a), velocity(b));
+            let mut clearance = screen.margin;
+            for k in 0..g.points {
+                let p = l * g.points + k;
+                let xi = g.xi(k);
+                let position = g.position(p, dl, dr);
+                let (s, z) = (placement.s + position[0], placement.height + position[1]);
+                let Some(c) = road.closest(s, z, g.offset + screen.margin) else { continue };
+                clearance = clearance.min(c.distance - g.offset);
+                if c.distance < g.offset {
+                    let v = [(1.0 - xi) * vl[0] + xi * vr[0], (1.0 - xi) * vl[1] + xi * vr[1]];
+                    if let Some(f) = self.force_at(g, &c, placement, p, position, v) {
+                        out.push(f);
+                    }
+                }
+            }
+            if screen.record {
+                screen.clearance[e] = clearance;
             }
         }
     }

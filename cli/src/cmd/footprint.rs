@@ -6,6 +6,8 @@ use std::sync::Arc;
 use clap::builder::PossibleValuesParser;
 use serde::Serialize;
 
+use super::modes::ModeOut;
+
 use crate::args::{CleatArgs, FootprintArgs, ModelArgs};
 use crate::output::{JsonArg, human, is_stdout, out, out_raw, print_json};
 use ringtire::contact::{Control, OnRoad, RoadState};
@@ -162,14 +164,6 @@ struct PressurePoint {
 }
 
 #[derive(Serialize)]
-struct ModeOut {
-    index: usize,
-    frequency_hz: f64,
-    wave_number: usize,
-    growth_rate_per_s: f64,
-}
-
-#[derive(Serialize)]
 struct FootprintOut {
     road: String,
     position_m: f64,
@@ -272,16 +266,7 @@ pub fn run(args: Args) -> Result<(), String> {
         c_footprint_ns_per_m2: fp.damping,
         omega_rad_s: p.Omega,
         pressure: pressure.iter().map(|&(x_m, pressure_pa)| PressurePoint { x_m, pressure_pa }).collect(),
-        modes: modes
-            .iter()
-            .enumerate()
-            .map(|(k, m)| ModeOut {
-                index: k + 1,
-                frequency_hz: m.frequency_hz,
-                wave_number: m.wave_number,
-                growth_rate_per_s: m.growth_rate,
-            })
-            .collect(),
+        modes: modes.iter().enumerate().map(|(k, m)| ModeOut::new(k + 1, m)).collect(),
         files,
     };
     if json.json {

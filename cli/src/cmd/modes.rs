@@ -37,18 +37,19 @@ pub struct Args {
     pub json: JsonArg,
 }
 
+/// One mode as `--json` writes it (shared with `ringtire footprint --modes`).
 #[derive(Serialize)]
-struct ModeOut {
-    index: usize,
-    frequency_hz: f64,
-    wave_number: usize,
-    growth_rate_per_s: f64,
+pub(crate) struct ModeOut {
+    pub(crate) index: usize,
+    pub(crate) frequency_hz: f64,
+    pub(crate) wave_number: usize,
+    pub(crate) growth_rate_per_s: f64,
     /// The growth rate is positive (beyond the eigensolver's noise): a vibration in it grows.
-    growing: bool,
+    pub(crate) growing: bool,
 }
 
 impl ModeOut {
-    fn new(index: usize, m: &ringtire::Mode) -> Self {
+    pub(crate) fn new(index: usize, m: &ringtire::Mode) -> Self {
         ModeOut {
             index,
             frequency_hz: m.frequency_hz,
