@@ -19,7 +19,7 @@ use ringtire::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
 use ringtire::{Error, Result};
 
 use crate::quarter_car::QuarterCarParams;
-use crate::road::RoadProfile;
+use ringtire_road::RoadProfile;
 
 /// The signals that drive the coupled system: the ring's inputs less the wheel-centre motion,
 /// which the quarter car now gives.

@@ -8,7 +8,7 @@
 
 pub mod coupled;
 pub mod quarter_car;
-pub mod road;
+pub use ringtire_road as road;
 
 pub use coupled::{CoupledInputs, CoupledOutputs, CoupledRun, RingQuarterCar};
 pub use quarter_car::{QuarterCar, QuarterCarInputs, QuarterCarOutputs, QuarterCarParams};

@@ -5,8 +5,8 @@
 use std::f64::consts::PI;
 
 use ringtire::contact::RoadCurve;
-use ringtire_vehicle::road::{MAX_VERTICES, MIN_ARC_SEGMENTS};
-use ringtire_vehicle::{Cleat, RandomRoad, RoadProfile, RoadShape, TabulatedRoad};
+use ringtire_road::{Cleat, RandomRoad, RoadProfile, RoadShape, TabulatedRoad};
+use ringtire_road::{MAX_VERTICES, MIN_ARC_SEGMENTS};
 
 /// The vertices of a curve as (s, z) pairs.
 fn vertices(c: &RoadCurve) -> Vec<(f64, f64)> {
