@@ -72,12 +72,14 @@ COLUMNS = ("time", "roadZ", "hubFz", "hubZ", "bodyZ", "bodyAcc", "contactForce")
 
 #: RingTire's road mode (Integer parameter ``contact``).
 CONTACT_ROAD = 2
+#: RingTire's footprint contact on its own road.
+CONTACT_FOOTPRINT = 3
 
 #: The FMU parameters the monolithic reference understands: ``ringtire coupled`` takes each as
 #: the flag ``--<name>`` (``scheme`` and ``nonlinear`` are translated below).
 TYRE_FLAGS = frozenset({
     "E", "rho", "R", "thickness", "width", "nu", "kR", "kTheta", "pressure", "Omega", "load", "nodes",
-    "alphaM", "betaK", "kContact", "cContact",
+    "alphaM", "betaK", "kContact", "cContact", "kFootprint", "cFootprint", "contactPoints",
 })
 #: FMU parameters of the co-simulation interface only (how an input is continued between
 #: communication points): the monolithic reference has no communication steps.
@@ -153,7 +155,8 @@ class Scenario:
     """A co-simulation scenario: the road, the simulated time and the parameters of both FMUs.
 
     ``tyre`` and ``car`` map FMU parameter names to values (FMU defaults for the rest; RingTire's
-    ``contact`` is always set to the road mode).  When the car's ``ms``, ``mu`` or ``g`` are
+    ``contact`` is the road mode, 2, unless ``tyre`` sets it: 3, the footprint on the tyre's own
+    road, with ``road`` flat here).  When the car's ``ms``, ``mu`` or ``g`` are
     given and the tyre's ``load`` is not, the tyre's load is set to the car's static wheel force
     (ms + mu) g, so that the coupled system starts in equilibrium.
     """
@@ -172,7 +175,9 @@ class Scenario:
 
     def tyre_parameters(self) -> Dict[str, float]:
         params = dict(self.tyre)
-        params["contact"] = CONTACT_ROAD
+        # The road mode, unless the scenario asks for the footprint (contact = 3, whose road is
+        # the tyre's own road parameters: the master's roadZ is then unused, zero).
+        params.setdefault("contact", CONTACT_ROAD)
         if "load" not in params and any(k in self.car for k in CAR_DEFAULTS):
             c = {**CAR_DEFAULTS, **self.car}
             params["load"] = (c["ms"] + c["mu"]) * c["g"]
@@ -197,8 +202,15 @@ class Scenario:
     def cli_model_args(self) -> List[str]:
         """Flags of ``ringtire coupled`` for the tyre and car parameters of this scenario."""
         args: List[str] = []
-        for name, value in self.tyre_parameters().items():
-            if name == "contact" or name in INTERFACE_ONLY:
+        params = self.tyre_parameters()
+        if int(params["contact"]) == CONTACT_FOOTPRINT:
+            # The footprint on a road file: `ringtire coupled --footprint-road FILE`.
+            if int(params.get("road", 1)) != 7 or not Path(str(params.get("roadFile", ""))).is_absolute():
+                raise ValueError("the monolithic reference of the footprint (contact = 3) takes road = 7 "
+                                 "with an absolute roadFile")
+            args += ["--footprint-road", str(params["roadFile"])]
+        for name, value in params.items():
+            if name in ("contact", "road", "roadFile") or name in INTERFACE_ONLY:
                 continue
             if name == "scheme":
                 args += ["--scheme", {1: "staggered", 2: "collocated"}[int(value)]]
@@ -206,7 +218,7 @@ class Scenario:
                 if not value:
                     args.append("--linear")
             elif name in TYRE_FLAGS:
-                v = str(int(value)) if name == "nodes" else repr(float(value))
+                v = str(int(value)) if name in ("nodes", "contactPoints") else repr(float(value))
                 args.append(f"--{name}={v}")
             else:
                 raise ValueError(f"tyre parameter {name!r} has no counterpart in `ringtire coupled`")
@@ -498,6 +510,8 @@ class _Slave:
                     self.slave.setInteger(vr, [int(value)])
                 elif kind == "Boolean":
                     self.slave.setBoolean(vr, [bool(value)])
+                elif kind == "String":
+                    self.slave.setString(vr, [str(value)])
                 else:
                     raise TypeError(f"unsupported type {kind} of {name}")
             self.slave.enterInitializationMode()
@@ -534,9 +548,10 @@ def _road_for(scenario: Scenario, step: float, road: Optional[np.ndarray]) -> np
     road = np.asarray(road, dtype=float)
     if road.shape != (n + 1,):
         raise ValueError(f"road has {road.shape} samples, expected ({n + 1},)")
-    if road[0] != 0.0:
+    if road[0] != 0.0 and int(scenario.tyre_parameters()["contact"]) != CONTACT_FOOTPRINT:
         # The FMU's roadZ starts at 0 (its start value, the stationary level) and so does the
         # monolithic reference; a road that does not start there would jump in the first step.
+        # (With the footprint, roadZ is the height at the query point ahead, road = 8, or unused.)
         raise ValueError(f"the road must start at its stationary level (roadZ(0) = {road[0]} m)")
     return road
 

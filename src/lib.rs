@@ -23,5 +23,5 @@ pub use faer::c64;
 pub use ring::frf::{Damping, FrfPoint};
 pub use ring::matrices::Matrices;
 pub use ring::modes::{Base, Mode};
-pub use ring::stationary::{NewtonOptions, StationaryState};
+pub use ring::stationary::{NewtonOptions, NewtonRecord, StationaryState};
 pub use ring::{ParamSpec, Ring, RingParams, Scheme, spec};

@@ -79,7 +79,7 @@ pub use description::{
     Variability,
 };
 pub use instance::{Func, time_tolerance};
-pub use logging::Context;
+pub use logging::{Context, file_uri_path};
 pub use model::{Model, ModelError};
 pub use state::{FORMAT_VERSION as STATE_FORMAT_VERSION, FmiState, MAGIC as STATE_MAGIC};
 pub use store::Store;

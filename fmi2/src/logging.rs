@@ -96,6 +96,43 @@ impl Logger {
     }
 }
 
+/// The path of a `file:` URI (see [`Context::resource_dir`]); `None` for another scheme, a
+/// remote host or a malformed %-escape.
+pub fn file_uri_path(uri: &str) -> Option<std::path::PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let path = if let Some(r) = rest.strip_prefix("//") {
+        // An authority: empty or localhost.
+        let slash = r.find('/')?;
+        let host = &r[..slash];
+        if !(host.is_empty() || host.eq_ignore_ascii_case("localhost")) {
+            return None;
+        }
+        &r[slash..]
+    } else {
+        rest
+    };
+    let bytes = path.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut k = 0;
+    while k < bytes.len() {
+        if bytes[k] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(k + 1..k + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            k += 3;
+        } else {
+            out.push(bytes[k]);
+            k += 1;
+        }
+    }
+    let mut text = String::from_utf8(out).ok()?;
+    // A drive letter: /C:/x is C:/x.
+    let b = text.as_bytes();
+    if b.len() >= 3 && b[0] == b'/' && b[1].is_ascii_alphabetic() && b[2] == b':' {
+        text.remove(0);
+    }
+    Some(std::path::PathBuf::from(text))
+}
+
 /// What a model sees of its instance while the layer calls it: the instance name, the current
 /// time, the resource location, and the logger.
 pub struct Context<'a> {
@@ -129,6 +166,12 @@ impl<'a> Context<'a> {
     /// The `fmuResourceLocation` URI given to `fmi2Instantiate`, if any.
     pub fn resource_location(&self) -> Option<&str> {
         self.resource_location
+    }
+
+    /// The folder of `fmuResourceLocation` as a path, if it is a `file:` URI (`file:///a/b`,
+    /// `file://localhost/a/b`, `file:/a/b`; %-escapes decoded; `file:///C:/x` is `C:/x`).
+    pub fn resource_dir(&self) -> Option<std::path::PathBuf> {
+        self.resource_location.and_then(file_uri_path)
     }
 
     /// The current time: the start time during initialization, the current communication point
@@ -222,6 +265,20 @@ mod tests {
         l.set_debug_logging(true, &["logAll"]).unwrap();
         l.set_debug_logging(false, &["logModel"]).unwrap();
         assert!(!l.is_enabled("logModel") && l.is_enabled("logSolver"));
+    }
+
+    #[test]
+    fn file_uris_become_paths() {
+        use std::path::PathBuf;
+        let p = |s: &str| file_uri_path(s);
+        assert_eq!(p("file:///tmp/a%20b/resources"), Some(PathBuf::from("/tmp/a b/resources")));
+        assert_eq!(p("file://localhost/tmp/r/"), Some(PathBuf::from("/tmp/r/")));
+        assert_eq!(p("file:/tmp/r"), Some(PathBuf::from("/tmp/r")));
+        assert_eq!(p("file:///C:/fmu/resources"), Some(PathBuf::from("C:/fmu/resources")));
+        assert_eq!(p("file://server/share"), None);
+        assert_eq!(p("http://x/y"), None);
+        assert_eq!(p("file:///bad%2"), None);
+        assert_eq!(p("file:///bad%zz"), None);
     }
 
     #[test]

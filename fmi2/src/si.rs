@@ -20,6 +20,8 @@ pub mod unit {
     pub const N_PER_M: UnitDefinition = UnitDefinition::new("N/m", BaseUnit::ONE.kg(1).s(-2));
     pub const N_PER_M2: UnitDefinition = UnitDefinition::new("N/m2", BaseUnit::ONE.kg(1).m(-1).s(-2));
     pub const N_S_PER_M: UnitDefinition = UnitDefinition::new("N.s/m", BaseUnit::ONE.kg(1).s(-1));
+    pub const N_S_PER_M2: UnitDefinition = UnitDefinition::new("N.s/m2", BaseUnit::ONE.kg(1).m(-1).s(-1));
+    pub const N_M: UnitDefinition = UnitDefinition::new("N.m", BaseUnit::ONE.kg(1).m(2).s(-2));
     pub const PA: UnitDefinition = UnitDefinition::new("Pa", BaseUnit::ONE.kg(1).m(-1).s(-2));
     pub const J: UnitDefinition = UnitDefinition::new("J", BaseUnit::ONE.kg(1).m(2).s(-2));
 }
@@ -46,4 +48,5 @@ pub mod types {
     pub const DAMPING: TypeDefinition = t("Damping", "TranslationalDampingConstant", "N.s/m");
     pub const PRESSURE: TypeDefinition = t("Pressure", "Pressure", "Pa");
     pub const ENERGY: TypeDefinition = t("Energy", "Energy", "J");
+    pub const TORQUE: TypeDefinition = t("Torque", "Torque", "N.m");
 }

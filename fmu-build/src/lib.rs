@@ -25,6 +25,20 @@ pub struct FmuSpec {
     pub checked_in_description: &'static str,
     /// Pictures drawn at packaging time into `documentation/` and shown by `index.html`.
     pub figures: &'static [DocFigure],
+    /// Files of `resources/` (name, contents), made at packaging time.
+    pub resources: fn() -> Resources,
+}
+
+/// The files of `resources/`: (name, contents).
+pub type Resources = Result<Vec<(&'static str, String)>, String>;
+
+fn no_resources() -> Resources {
+    Ok(Vec::new())
+}
+
+/// RingTire's sample roads (`roadFile = "cleat-road.crg"`, `"iso8608-class-b.crg"`).
+fn sample_roads() -> Resources {
+    ringtire_road::samples::files().map_err(|e| format!("sample roads: {e}"))
 }
 
 /// The RingTire FMU.
@@ -36,6 +50,7 @@ pub fn ringtire() -> FmuSpec {
         documentation: ringtire_fmu::documentation::PROSE,
         checked_in_description: "modelDescription/modelDescription.xml",
         figures: &DocFigure::ALL,
+        resources: sample_roads,
     }
 }
 
@@ -48,6 +63,7 @@ pub fn quarter_car() -> FmuSpec {
         documentation: quarter_car_fmu::documentation::PROSE,
         checked_in_description: "modelDescription/QuarterCar/modelDescription.xml",
         figures: &[],
+        resources: no_resources,
     }
 }
 
@@ -239,6 +255,8 @@ pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathB
         ("documentation/index.html".into(), doc.as_bytes(), 0o644),
     ];
     entries.extend(pictures.iter().map(|(name, png)| (name.clone(), png.as_slice(), 0o644)));
+    let resources = (spec.resources)()?;
+    entries.extend(resources.iter().map(|(name, text)| (format!("resources/{name}"), text.as_bytes(), 0o644)));
     let licenses = licenses::license_entries(spec)?;
     entries.extend(licenses.iter().map(|(name, text)| (name.clone(), text.as_slice(), 0o644)));
     for (name, data, mode) in entries {

@@ -99,6 +99,29 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| if x.abs() > m || x.is_nan() { x.abs() } else { m })
 }
 
+/// The total length along x of the stretches of a penetration profile (x m, penetration m;
+/// ordered along x) with positive penetration, each end where the penetration interpolated
+/// linearly between two consecutive points crosses zero.
+pub fn patch_length(p: &[(f64, f64)]) -> f64 {
+    let mut length = 0.0;
+    let mut start: Option<f64> = None;
+    for w in p.windows(2) {
+        let ((x0, g0), (x1, g1)) = (w[0], w[1]);
+        let cross = |a: f64, b: f64| x0 + (x1 - x0) * a / (a - b);
+        if g0 <= 0.0 && g1 > 0.0 {
+            start = Some(cross(g0, g1));
+        } else if g0 > 0.0 && g1 <= 0.0 {
+            let end = cross(g0, g1);
+            length += end - start.unwrap_or(p[0].0);
+            start = None;
+        }
+    }
+    if let Some(s) = start {
+        length += p[p.len() - 1].0 - s;
+    }
+    length
+}
+
 impl RoadState {
     /// The loaded radius: the wheel centre's height above the road surface under it, m.
     pub fn loaded_radius(&self) -> f64 {
@@ -138,24 +161,8 @@ impl RoadState {
     /// penetration, with each end where the penetration interpolated linearly between two
     /// consecutive points crosses zero (not a count of points or nodes).
     pub fn contact_length(&self) -> f64 {
-        let p = self.profile();
-        let mut length = 0.0;
-        let mut start: Option<f64> = None;
-        for w in p.windows(2) {
-            let ((x0, g0, _), (x1, g1, _)) = (w[0], w[1]);
-            let cross = |a: f64, b: f64| x0 + (x1 - x0) * a / (a - b);
-            if g0 <= 0.0 && g1 > 0.0 {
-                start = Some(cross(g0, g1));
-            } else if g0 > 0.0 && g1 <= 0.0 {
-                let end = cross(g0, g1);
-                length += end - start.unwrap_or(p[0].0);
-                start = None;
-            }
-        }
-        if let Some(s) = start {
-            length += p[p.len() - 1].0 - s;
-        }
-        length
+        let p: Vec<(f64, f64)> = self.profile().into_iter().map(|(x, gap, _)| (x, gap)).collect();
+        patch_length(&p)
     }
 
     /// The contact pressure along x: (x m, pressure Pa = lambda / width) at the contact points,

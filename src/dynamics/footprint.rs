@@ -18,11 +18,12 @@
 //! first step of a step size, whatever the active set.
 #![allow(non_snake_case)]
 
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, RwLock};
 
 use super::ring::{LinearRing, RingInputs, RingOutputs};
-use super::system::{EndOfStep, IntegratorState, LinearSystem, Solve};
+use super::system::{EndOfStep, IntegratorState, LinearSystem, Signals, Solve};
 use crate::contact::footprint::{self, Placement, PointForce, Screen};
+use crate::contact::road::RoadCurve;
 use crate::contact::stationary::RoadState;
 use crate::error::{Error, Result};
 use crate::sparse::DOF;
@@ -39,8 +40,10 @@ pub const MAX_CONTACT_ITERATIONS: usize = 50;
 pub struct FootprintRing {
     pub ring: LinearRing,
     pub state: RoadState,
-    /// Road speed v, m/s: the road coordinate under the wheel centre is s0 + v t.
+    /// Road speed v, m/s: the road coordinate under the wheel centre is s0 + v (t - t0).
     pub road_speed: f64,
+    /// The time t0 at which the wheel centre is at s0 (the stationary state's place), s.
+    pub start_time: f64,
     /// Candidate elements and their nodes; the candidate dofs are (u, w) of those nodes.
     elements: Vec<usize>,
     nodes: Vec<usize>,
@@ -50,12 +53,19 @@ pub struct FootprintRing {
     phi_static: Vec<f64>,
     /// The elements just outside the candidate zone, watched for contact.
     border: Vec<usize>,
+    /// The road the contact sees now: the stationary state's, or one fed while the ring runs
+    /// ([`FootprintRing::set_road`]), never higher than `top`.
+    road: RwLock<Arc<RoadCurve>>,
+    /// The highest road height the candidate zone covers, m.
+    top: f64,
     cache: Mutex<Vec<Arc<StepData>>>,
 }
 
 /// Per step size: G = E' A^-1 E, the block of A^-1 on the candidate dofs (row-major).
 struct StepData {
     dt: f64,
+    n: usize,
+    scale: f64,
     g: Vec<f64>,
 }
 
@@ -75,6 +85,17 @@ impl FootprintRing {
     /// The ring linearised about `state` (its stationary state on the road) with Rayleigh
     /// damping, rolling at `road_speed` m/s (None: Omega R).
     pub fn new(state: RoadState, rayleigh: super::ring::Rayleigh, road_speed: Option<f64>) -> Result<Self> {
+        Self::covering(state, rayleigh, road_speed, f64::NEG_INFINITY)
+    }
+
+    /// The same with a candidate zone that covers roads up to `top` m (above the stationary
+    /// road's highest point), for a road fed later with [`FootprintRing::set_road`].
+    pub fn covering(
+        state: RoadState,
+        rayleigh: super::ring::Rayleigh,
+        road_speed: Option<f64>,
+        top: f64,
+    ) -> Result<Self> {
         let p = *state.ring.params();
         let v = road_speed.unwrap_or(p.Omega * p.R);
         if !v.is_finite() || v.abs() > 1e3 {
@@ -85,7 +106,13 @@ impl FootprintRing {
         let g = &state.geometry;
         // Candidates: where the road can reach the ring, the road's highest point below the wheel
         // centre plus a margin for the vibration.
-        let (top, _) = state.on_road.road.height_range();
+        let top = state.on_road.road.height_range().0.max(top);
+        if top >= state.height - 0.5 * p.R {
+            return Err(Error::Invalid(format!(
+                "road height {top} m is outside the allowed range: below the wheel centre's height minus R/2, {} m",
+                state.height - 0.5 * p.R
+            )));
+        }
         let reach = p.R + g.offset - (state.height - top);
         let margin = (0.02 * p.R).max(4.0 * g.offset).max(state.deflection());
         let elements = g.lower_elements(reach + margin);
@@ -114,10 +141,14 @@ impl FootprintRing {
         let first = elements.iter().copied().find(|&l| !elements.contains(&((l + n - 1) % n))).unwrap_or(0);
         let last = elements.iter().copied().find(|&l| !elements.contains(&((l + 1) % n))).unwrap_or(0);
         let border = vec![(first + n - 1) % n, (last + 1) % n];
+        let road = RwLock::new(state.on_road.road.clone());
         Ok(Self {
+            road,
+            top,
             ring,
             state,
             road_speed: v,
+            start_time: 0.0,
             elements,
             nodes,
             local,
@@ -125,6 +156,53 @@ impl FootprintRing {
             border,
             cache: Mutex::new(Vec::new()),
         })
+    }
+
+    /// The same with the wheel centre at the stationary state's place at time `t0` (s) instead
+    /// of 0.
+    pub fn with_start_time(mut self, t0: f64) -> Self {
+        self.start_time = t0;
+        self
+    }
+
+    /// The road the contact sees now.
+    pub fn road(&self) -> Arc<RoadCurve> {
+        self.road.read().unwrap_or_else(|e| e.into_inner()).clone()
+    }
+
+    /// Feeds a new road (the same coordinate s as the stationary state's): refused if it rises
+    /// above the height the candidate zone covers ([`FootprintRing::covering`]).
+    pub fn set_road(&self, road: Arc<RoadCurve>) -> Result<()> {
+        let (top, _) = road.height_range();
+        if top > self.top {
+            return Err(Error::Invalid(format!(
+                "road height {top} m is outside the allowed range: at most {} m, the highest road the contact zone \
+                 was prepared for",
+                self.top
+            )));
+        }
+        *self.road.write().unwrap_or_else(|e| e.into_inner()) = road;
+        Ok(())
+    }
+
+    /// The range of x (m, from the wheel centre) the candidate elements span at the stationary
+    /// state: where the road can touch the ring.
+    pub fn reach_x(&self) -> (f64, f64) {
+        let (g, q) = (&self.state.geometry, &self.state.q);
+        let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+        for &l in &self.elements {
+            let (a, b) = g.element_nodes(l);
+            let (dl, dr) = (g.node_vector(q, a), g.node_vector(q, b));
+            for k in 0..=g.points {
+                let x = if k < g.points {
+                    g.position(l * g.points + k, dl, dr)[0]
+                } else {
+                    g.position(l * g.points, dr, dr)[0]
+                };
+                range = (range.0.min(x), range.1.max(x));
+            }
+        }
+        range
     }
 
     /// Number of candidate dofs (2 per candidate node).
@@ -135,7 +213,7 @@ impl FootprintRing {
     /// Where the road is at time t.
     pub fn placement(&self, t: f64) -> Placement {
         Placement {
-            s: self.state.on_road.s + self.road_speed * t,
+            s: self.state.on_road.s + self.road_speed * (t - self.start_time),
             height: self.state.height,
             velocity: [self.road_speed, 0.0],
         }
@@ -152,7 +230,7 @@ impl FootprintRing {
         let mut out = Vec::new();
         self.state.footprint().contacts_with(
             g,
-            &self.state.on_road.road,
+            &self.road(),
             &self.placement(t),
             &total,
             &|i| g.node_vector(v, i),
@@ -162,24 +240,58 @@ impl FootprintRing {
         out
     }
 
-    fn step_data(&self, dt: f64, factor: &dyn Solve) -> Result<Arc<StepData>> {
+    /// The loaded radius at time t with the wheel centre moved by the inputs: its height above
+    /// the road under it, m.
+    pub fn loaded_radius(&self, t: f64, inputs: &RingInputs) -> f64 {
+        let p = self.placement(t);
+        p.height + inputs.hub_z - self.road().height(p.s + inputs.hub_x)
+    }
+
+    /// The contact patches' length along x at time t for the vibration u, m (as
+    /// [`RoadState::contact_length`]: the penetration of the candidate elements' contact
+    /// points, each patch end interpolated where it crosses zero).
+    pub fn contact_length(&self, t: f64, u: &[f64]) -> f64 {
+        let (g, q) = (&self.state.geometry, &self.state.q);
+        let placement = self.placement(t);
+        let road = self.road();
+        let total = |i: usize| {
+            let (a, b) = (g.node_vector(q, i), g.node_vector(u, i));
+            [a[0] + b[0], a[1] + b[1]]
+        };
+        let radius = 4.0 * g.offset + self.state.deflection().abs();
+        let mut profile = Vec::with_capacity(self.elements.len() * g.points);
+        for &l in &self.elements {
+            let (a, b) = g.element_nodes(l);
+            let (dl, dr) = (total(a), total(b));
+            for k in 0..g.points {
+                let x = g.position(l * g.points + k, dl, dr);
+                let (s, z) = (placement.s + x[0], placement.height + x[1]);
+                profile.push((x[0], road.closest(s, z, radius).map_or(-radius, |c| g.offset - c.distance)));
+            }
+        }
+        profile.sort_by(|a, b| a.0.total_cmp(&b.0));
+        crate::contact::stationary::patch_length(&profile)
+    }
+
+    /// G for the step `dt` of the system factorised in `factor`, of dimension `n` (the ring's
+    /// dofs first), whose ring rows carry the contact forces times `scale`.
+    fn step_data(&self, dt: f64, factor: &dyn Solve, n: usize, scale: f64) -> Result<Arc<StepData>> {
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(d) = cache.iter().find(|d| d.dt == dt) {
+        if let Some(d) = cache.iter().find(|d| d.dt == dt && d.n == n && d.scale == scale) {
             return Ok(d.clone());
         }
-        let n = self.ring.dim();
         let m = self.candidate_dofs();
         let mut g = vec![0.0; m * m];
         let mut col = vec![0.0; n];
         for j in 0..m {
             col.iter_mut().for_each(|x| *x = 0.0);
-            col[self.dof(j)] = 1.0;
+            col[self.dof(j)] = scale;
             factor.solve_in_place(&mut col)?;
             for i in 0..m {
                 g[i * m + j] = col[self.dof(i)];
             }
         }
-        let d = Arc::new(StepData { dt, g });
+        let d = Arc::new(StepData { dt, n, scale, g });
         if cache.len() >= 6 {
             cache.remove(0);
         }
@@ -215,13 +327,14 @@ impl FootprintRing {
     /// The contact forces phi - phi_s at the candidate dofs' acceleration a_S (into `phi`, with
     /// the contact points into `contacts`) and the residual rho = a_S - a0_S - G (phi - phi_s).
     #[allow(clippy::too_many_arguments)]
-    fn contact_residual(
+    fn contact_residual<I: Signals>(
         &self,
-        step: &EndOfStep<'_, RingInputs>,
+        step: &EndOfStep<'_, I>,
         g: &[f64],
         a0: &[f64],
         a_s: &[f64],
         placement: &Placement,
+        road: &RoadCurve,
         screen: &mut Screen<'_>,
         contacts: &mut Vec<PointForce>,
         phi: &mut [f64],
@@ -247,7 +360,7 @@ impl FootprintRing {
         contacts.clear();
         self.state.footprint().contacts_screened(
             geom,
-            &self.state.on_road.road,
+            road,
             placement,
             &node_q,
             &node_v,
@@ -376,6 +489,22 @@ impl LinearSystem for FootprintRing {
     }
 
     fn end_of_step(&self, step: &EndOfStep<'_, RingInputs>, factor: &dyn Solve, a: &mut [f64]) -> Result<()> {
+        self.end_of_step_in(step, factor, a, 1.0)
+    }
+}
+
+impl FootprintRing {
+    /// The contact of the end of a step of a larger system that contains this ring: its dofs
+    /// first in `a` (the system's acceleration without contact, of any length), its rows the
+    /// ring's times `scale` (e.g. R dtheta, forces per node), `factor` the system's effective
+    /// matrix. [`LinearSystem::end_of_step`] of the ring alone is this with `scale` = 1.
+    pub fn end_of_step_in<I: Signals>(
+        &self,
+        step: &EndOfStep<'_, I>,
+        factor: &dyn Solve,
+        a: &mut [f64],
+        scale: f64,
+    ) -> Result<()> {
         if step.alpha_f != 0.0 {
             return Err(Error::Invalid(
                 "the footprint contact is integrated with Newmark's method only (generalised-alpha weights the forces \
@@ -383,7 +512,7 @@ impl LinearSystem for FootprintRing {
                     .into(),
             ));
         }
-        let data = self.step_data(step.dt, factor)?;
+        let data = self.step_data(step.dt, factor, a.len(), scale)?;
         let m = self.candidate_dofs();
         let (bdt2, gdt) = (step.beta * step.dt * step.dt, step.gamma * step.dt);
         let g_geom = &self.state.geometry;
@@ -393,7 +522,8 @@ impl LinearSystem for FootprintRing {
         let mut a_s = a0.clone();
         let mut dphi = vec![0.0; m];
         let placement = self.placement(step.time);
-        let road = &self.state.on_road.road;
+        let road_now = self.road();
+        let road: &RoadCurve = &road_now;
         let fp = self.state.footprint();
         // Converged when the displacement the residual stands for, beta dt^2 rho, is below 1e-6 of
         // the tread layer (5 nm for e = 10 mm; the contact force it stands for, kc times that, is
@@ -415,6 +545,7 @@ impl LinearSystem for FootprintRing {
             &a0,
             &a_s,
             &placement,
+            road,
             &mut Screen { margin, skip: &no_skip, clearance: &mut clearance, record: true },
             &mut contacts,
             &mut phi,
@@ -525,6 +656,7 @@ impl LinearSystem for FootprintRing {
                     &a0,
                     &a_try,
                     &placement,
+                    road,
                     &mut Screen { margin, skip: &skip, clearance: &mut clearance, record: false },
                     &mut trial_contacts,
                     &mut trial_phi,
@@ -545,7 +677,7 @@ impl LinearSystem for FootprintRing {
         if phi.iter().any(|&x| x != 0.0) {
             let mut y = vec![0.0; a.len()];
             for (j, &f) in phi.iter().enumerate() {
-                y[self.dof(j)] = f;
+                y[self.dof(j)] = scale * f;
             }
             factor.solve_in_place(&mut y)?;
             a.iter_mut().zip(&y).for_each(|(x, d)| *x += d);

@@ -147,6 +147,9 @@ pub struct RingOutputs {
     /// Total radial and tangential displacement of the base node, m.
     pub base_u: f64,
     pub base_w: f64,
+    /// Moment of the ring on the rim about the axle (y, positive in the sense of forward
+    /// rolling): the tangential sidewall springs and their betaK dampers, N m.
+    pub hub_my: f64,
     /// Mechanical energy of the perturbation, (v'Mv + u'Ku) / 2 times R dtheta, J.
     pub energy: f64,
     /// Road contact force (>= 0) with a road contact; the applied vertical base force
@@ -188,6 +191,10 @@ pub struct LinearRing {
     pub(crate) s_hub: [[f64; 2]; 2],
     /// The stationary hub force (x, z), N.
     pub(crate) hub_static: [f64; 2],
+    /// The row of the moment on the rim, q -> N m ([`crate::Ring::hub_moment_row`]), and its
+    /// stationary value.
+    pub(crate) g_my: Vec<f64>,
+    pub(crate) hub_my_static: f64,
     /// R dtheta: converts per-unit-length nodal quantities to totals.
     pub(crate) r_dtheta: f64,
     /// The vehicle load (the stationary contact force), N.
@@ -232,6 +239,10 @@ impl LinearRing {
         let (ux, uz) = (&translation[0], &translation[1]);
         let s_hub = [[dot(&g[0], ux), dot(&g[0], uz)], [dot(&g[1], ux), dot(&g[1], uz)]];
         let hub_static = ring.hub_force(&matrices.q_stationary);
+        // A uniform ring: sum over the nodes of d . u_theta vanishes, so moving the spring ends
+        // adds no moment.
+        let g_my = ring.hub_moment_row();
+        let hub_my_static = dot(&g_my, &matrices.q_stationary);
         let c_blocks = BlockCyclicMat::from_csc(&layout, &c_damped);
         let k_blocks = BlockCyclicMat::from_csc(&layout, &matrices.K);
         let gyro_damped = CscMat::linear_combination(&[(1.0, &matrices.C), (rayleigh.alpha_m, &matrices.M)]);
@@ -270,6 +281,8 @@ impl LinearRing {
             translation,
             s_hub,
             hub_static,
+            g_my,
+            hub_my_static,
             r_dtheta,
             load,
             q_max,
@@ -506,6 +519,7 @@ impl LinearSystem for LinearRing {
             hub_fz: hub(1),
             base_u: q[0] + u[0],
             base_w: q[1] + u[1],
+            hub_my: self.hub_my_static + dot(&self.g_my, u) + bk * dot(&self.g_my, v),
             energy: self.energy(u, v, &st.inputs),
             contact_force,
         }

@@ -129,3 +129,45 @@ impl Matrices {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::sparse::SparseLu;
+    use crate::{NewtonOptions, Ring, RingParams, Scheme};
+
+    /// The moment of the sidewall springs on the rim (`hub_moment_row`) under a static tangential
+    /// base force Fx, against the moment of the external forces about the axle, z_b Fx - x_b Fz
+    /// (their change: the stationary load F moves with the base node by -dw). Returns
+    /// (spring moment, external moment), N m.
+    fn moments(omega: f64, load: f64, pressure: f64) -> (f64, f64) {
+        let p = RingParams { Omega: omega, F: load, p: pressure, ..RingParams::paper_load_case() };
+        let ring = Ring::new(p, Scheme::Staggered).unwrap();
+        let st = ring.stationary(&NewtonOptions::default()).unwrap();
+        let m = ring.linearise(&st);
+        let mut lu = SparseLu::with_symbolic(ring.symbolic().clone(), &m.K).unwrap();
+        let fx = 100.0;
+        let mut x = ring.base_force_vector(fx, 0.0);
+        lu.solve_in_place(&mut x).unwrap();
+        let spring: f64 = ring.hub_moment_row().iter().zip(&x).map(|(a, b)| a * b).sum();
+        // The base node is at (-w, -(R + u)); the load acts upwards on it.
+        let external = -(p.R + st.q[0]) * fx + x[1] * load;
+        (spring, external)
+    }
+
+    /// Without prestress (no pressure, no rotation, no load) the ring's stiffness has the rigid
+    /// rotation as a zero-energy mode, so the springs carry the whole moment: exact to round-off.
+    /// With the paper's follower pressure the linearised pressure work is not invariant under a
+    /// rigid rotation and the spring moment differs from the external one by about 3 % (measured
+    /// 3.0 % standing at 2.5 bar, 3.1 % in the load case; documented with the output `hubMy`).
+    #[test]
+    fn the_spring_moment_balances_the_applied_moment() {
+        let (spring, external) = moments(0.0, 0.0, 0.0);
+        assert!((spring - external).abs() < 1e-9 * external.abs(), "{spring} {external}");
+        assert!((external + 0.285 * 100.0).abs() < 1e-12, "{external}");
+        for (omega, load, pressure) in [(0.0, 0.0, 2.5e5), (100.0, 2452.5, 2.5e5)] {
+            let (spring, external) = moments(omega, load, pressure);
+            eprintln!("Omega {omega}, load {load}, p {pressure}: springs {spring:.6} N m, external {external:.6} N m");
+            assert!((spring - external).abs() < 0.05 * external.abs(), "{spring} {external}");
+        }
+    }
+}

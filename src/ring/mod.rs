@@ -195,6 +195,20 @@ impl Ring {
         [gx, gz]
     }
 
+    /// The linear map q -> moment of the sidewall springs on the rim about the axle (the y axis,
+    /// x forward and z up, positive in the sense of forward rolling), N m per unit q: the tangential
+    /// spring force ktheta w R dtheta acts along u_theta at R u_R, and (R u_R x u_theta)_y = R, so
+    /// M_y = sum over the nodes of R^2 dtheta ktheta w (the radial forces pass through the axle).
+    pub fn hub_moment_row(&self) -> Vec<f64> {
+        let n = self.nodes();
+        let r2h = self.params.R * self.params.R * self.params.dtheta();
+        let mut m = vec![0.0; n * DOF];
+        for i in 0..n {
+            m[DOF * i + 1] = self.params.ktheta * r2h;
+        }
+        m
+    }
+
     /// The force per unit length, in the nodes' (u_R, u_theta, moment) components, of a point
     /// force (fx, fz) (N, vehicle frame) applied at the base node.
     pub fn base_force_vector(&self, fx: f64, fz: f64) -> Vec<f64> {

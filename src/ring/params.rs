@@ -230,6 +230,16 @@ pub mod spec {
         0.0,
         1e9,
     );
+    /// The road speed of the footprint contact is Omega times this radius (0: the free radius R,
+    /// the ALE frame's own speed); frictionless, the choice changes only where the road is.
+    pub const ROLLING_RADIUS: ParamSpec = ParamSpec::real(
+        "rollingRadius",
+        "Footprint contact: the road passes under the wheel centre at Omega rollingRadius (0: the free radius R)",
+        "m",
+        0.0,
+        0.0,
+        10.0,
+    );
     pub const CONTACT_POINTS: ParamSpec = ParamSpec {
         integer: true,
         ..ParamSpec::real(

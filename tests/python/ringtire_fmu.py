@@ -174,7 +174,9 @@ class Instance:
                 self.slave.setInteger([self.vr[name]], [int(value)])
             elif kind == "Boolean":
                 self.slave.setBoolean([self.vr[name]], [bool(value)])
-            else:  # pragma: no cover - the model has no strings
+            elif kind == "String":
+                self.slave.setString([self.vr[name]], [str(value)])
+            else:  # pragma: no cover - every type of the model is above
                 raise TypeError(f"unsupported type {kind} of {name}")
 
     def get(self, name: str):

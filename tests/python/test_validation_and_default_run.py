@@ -30,6 +30,7 @@ def test_model_description_declares_the_documented_interface(model_description):
     ]
     assert [n for n, v in by_name.items() if v.causality == "output"] == [
         "hubFx", "hubFz", "baseU", "baseW", "energy", "contactForce",
+        "hubMy", "loadedRadius", "deflection", "contactLength", "distance",
     ]
     # Inputs are values at the communication point (FMI timing), interpolated with the
     # derivatives a master sets; first derivatives of outputs are available.
@@ -40,6 +41,8 @@ def test_model_description_declares_the_documented_interface(model_description):
     assert deps == {
         "hubFx": ["hubX", "hubZ"], "hubFz": ["hubX", "hubZ"], "baseU": [], "baseW": [],
         "energy": ["hubX", "hubZ"], "contactForce": ["baseFz", "roadZ"],
+        "hubMy": [], "loadedRadius": ["hubX", "hubZ"], "deflection": ["hubX", "hubZ"],
+        "contactLength": [], "distance": [],
     }, deps
     # fmpy keeps the attributes of DefaultExperiment as strings.
     assert float(md.defaultExperiment.startTime) == 0.0

@@ -13,7 +13,8 @@ use faer::sparse::linalg::lu::SymbolicLu;
 
 use ringtire::arnoldi::largest_eigenpairs;
 use ringtire::dynamics::{
-    CLOSED, Contact, Integrator, IntegratorState, LinearRing, LinearSystem, Method, RingInputs, Signals, Solve,
+    CLOSED, Contact, EndOfStep, FootprintRing, Integrator, IntegratorState, LinearRing, LinearSystem, Method, OPEN,
+    RingInputs, Signals, Solve,
 };
 use ringtire::sparse::{CscMat, Pattern, SparseLu, symbolic_lu};
 use ringtire::{Error, Result};
@@ -63,9 +64,13 @@ pub struct CoupledOutputs {
     pub contact_force: f64,
 }
 
-/// Ring (with road contact) plus quarter car.
+/// Ring (with road contact: the spring under the base node, or the footprint on its road) plus
+/// quarter car.
 pub struct RingQuarterCar {
     ring: Arc<LinearRing>,
+    /// The footprint contact and its road (then `ring` is its ring, without a base contact):
+    /// solved at the end of every step on the ring's rows of this system.
+    footprint: Option<Arc<FootprintRing>>,
     qc: QuarterCarParams,
     /// R dtheta.
     rh: f64,
@@ -82,10 +87,21 @@ pub struct RingQuarterCar {
 impl RingQuarterCar {
     /// Couples a ring standing on a road (it must have a road contact) with a quarter car.
     pub fn new(ring: Arc<LinearRing>, qc: QuarterCarParams) -> Result<Self> {
-        qc.validate()?;
         if ring.contact.is_none() {
             return Err(Error::Invalid("the coupled reference needs a ring with a road contact".into()));
         }
+        Self::build(ring, None, qc)
+    }
+
+    /// Couples the ring rolling on its road through the footprint contact with a quarter car:
+    /// the monolithic reference of RingTire (contact = 3) under QuarterCar. The road comes with
+    /// the footprint (its road speed and start time too); the inputs' roadZ is not used.
+    pub fn on_footprint(footprint: Arc<FootprintRing>, qc: QuarterCarParams) -> Result<Self> {
+        Self::build(Arc::new(footprint.ring.clone()), Some(footprint), qc)
+    }
+
+    fn build(ring: Arc<LinearRing>, footprint: Option<Arc<FootprintRing>>, qc: QuarterCarParams) -> Result<Self> {
+        qc.validate()?;
         let n = ring.dim();
         let (zs, zu) = (n, n + 1);
         let rh = ring.r_dtheta();
@@ -135,7 +151,7 @@ impl RingQuarterCar {
         mass.extend([qc.ms, qc.mu]);
         let symbolic = symbolic_lu(&pattern)?;
         let imbalance = ring.hub_static()[1] - qc.static_hub_force();
-        Ok(Self { ring, qc, rh, n_ring: n, mass, c, k, symbolic, imbalance })
+        Ok(Self { ring, footprint, qc, rh, n_ring: n, mass, c, k, symbolic, imbalance })
     }
 
     pub fn ring(&self) -> &Arc<LinearRing> {
@@ -151,8 +167,9 @@ impl RingQuarterCar {
         Contact::terms(self.ring.contact, mode)
     }
 
+    /// The base-node contact (none with the footprint: its force terms vanish).
     fn contact(&self) -> Contact {
-        self.ring.contact.expect("the coupled system has a road contact (checked in new)")
+        self.ring.contact.unwrap_or(Contact { stiffness: 0.0, damping: 0.0 })
     }
 
     /// The `count` lowest eigenvalues lambda (Im > 0, rad/s) with the contact closed, by
@@ -212,7 +229,9 @@ impl LinearSystem for RingQuarterCar {
     fn forcing_add(&self, mode: u8, s: f64, inputs: &CoupledInputs, y: &mut [f64]) {
         let ring = &self.ring;
         let [along, up] = ring.base_unit();
-        let f_up = inputs.base_fz + self.contact().input_force(mode, ring.load(), inputs.road_z);
+        let road =
+            if self.footprint.is_some() { 0.0 } else { self.contact().input_force(mode, ring.load(), inputs.road_z) };
+        let f_up = inputs.base_fz + road;
         for k in 0..2 {
             y[k] += s * self.rh * (f_up * up[k] + inputs.base_fx * along[k]);
         }
@@ -221,6 +240,9 @@ impl LinearSystem for RingQuarterCar {
 
     /// The contact damper's far end moved with the road (the wheel centre is an unknown here).
     fn velocity_impulse(&self, mode: u8, delta: &CoupledInputs, dv: &mut [f64]) -> bool {
+        if self.footprint.is_some() {
+            return false;
+        }
         let p = self.contact().input_impulse(mode, delta.road_z);
         if p == 0.0 {
             return false;
@@ -245,11 +267,25 @@ impl LinearSystem for RingQuarterCar {
     }
 
     fn initial_mode(&self, inputs: &CoupledInputs) -> u8 {
+        if self.footprint.is_some() {
+            return OPEN;
+        }
         self.contact().initial_mode(self.ring.load(), inputs.road_z)
     }
 
-    fn mode_for(&self, _mode: u8, u: &[f64], v: &[f64], inputs: &CoupledInputs, rates: &CoupledInputs) -> u8 {
+    fn mode_for(&self, mode: u8, u: &[f64], v: &[f64], inputs: &CoupledInputs, rates: &CoupledInputs) -> u8 {
+        if self.footprint.is_some() {
+            return mode;
+        }
         self.contact().mode_for(self.ring.load(), u, v, inputs.road_z, rates.road_z)
+    }
+
+    /// The footprint's contact forces on the ring rows (times R dtheta) at the step's end.
+    fn end_of_step(&self, step: &EndOfStep<'_, CoupledInputs>, factor: &dyn Solve, a: &mut [f64]) -> Result<()> {
+        match &self.footprint {
+            Some(f) => f.end_of_step_in(step, factor, a, self.rh),
+            None => Ok(()),
+        }
     }
 
     /// The ring's deformation (without its rigid translation by the wheel centre zu) must stay
@@ -269,7 +305,10 @@ impl LinearSystem for RingQuarterCar {
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let g_z = &ring.hub_force_rows()[1];
         let hub_fz = ring.hub_static()[1] + dot(g_z, u) + bk * dot(g_z, v) - ring.s_hub_zz() * (zu + bk * vzu);
-        let contact_force = if st.mode == CLOSED {
+        let contact_force = if let Some(f) = &self.footprint {
+            let contacts = f.contacts(st.time, u, v);
+            ringtire::contact::footprint::total_force(&f.state.geometry, &contacts)[1]
+        } else if st.mode == CLOSED {
             self.contact().force(ring.load(), &st.u, &st.v, st.inputs.road_z, st.rates.road_z).max(0.0)
         } else {
             0.0

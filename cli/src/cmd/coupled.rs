@@ -5,10 +5,13 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
-use crate::args::{CarArgs, ContactArgs, ModelArgs, RayleighArgs, RoadArgs, RunArgs};
+use crate::args::{CarArgs, ContactArgs, FootprintArgs, ModelArgs, RayleighArgs, RoadArgs, RunArgs};
 use crate::output::{JsonArg, is_stdout, out, print_json, write_time_csv};
 use crate::stability::{self, Stability};
-use ringtire::dynamics::{LinearRing, Method};
+use ringtire::NewtonOptions;
+use ringtire::contact::{Control, OnRoad};
+use ringtire::dynamics::{FootprintRing, LinearRing, Method};
+use ringtire_vehicle::road::{RoadShape, TabulatedRoad, crg};
 use ringtire_vehicle::{CoupledOutputs, RingQuarterCar};
 
 /// The tyre on a road under a quarter car, integrated as one system (the monolithic reference
@@ -17,7 +20,9 @@ use ringtire_vehicle::{CoupledOutputs, RingQuarterCar};
 /// Prints the road speed, the peaks of the run (dynamic hub force, body acceleration, minimum
 /// contact force, airborne time) and the two lowest coupled modes (body, wheel hop); --json: the
 /// same as JSON. --csv writes the time histories (time, roadZ, hubFz, hubZ, bodyZ, bodyAcc,
-/// contactForce; SI units, the FMUs' names).
+/// contactForce; SI units, the FMUs' names). --footprint-road FILE: the footprint contact
+/// (RingTire's contact = 3) on the road of FILE (a two-column table, or OpenCRG averaged over
+/// --width) instead of the base-node contact on --road (the modes are then not computed).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     #[command(flatten)]
@@ -26,6 +31,12 @@ pub struct Args {
     pub damping: RayleighArgs,
     #[command(flatten)]
     pub contact: ContactArgs,
+    #[command(flatten)]
+    pub footprint: FootprintArgs,
+    /// The footprint contact on the road of this file (a two-column table s, z in m, or OpenCRG
+    /// .crg), the wheel centre at s = 0 at the start, rolling at Omega R; --road is then flat.
+    #[arg(long, value_name = "FILE")]
+    pub footprint_road: Option<PathBuf>,
     #[command(flatten)]
     pub car: CarArgs,
     #[command(flatten)]
@@ -67,7 +78,7 @@ struct CoupledOut {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let Args { model, damping, contact, car, road, run, csv, json } = args;
+    let Args { model, damping, contact, footprint, footprint_road, car, road, run, csv, json } = args;
     run.steps()?;
     let profile = road.profile()?;
     let to_stdout = csv.as_deref().is_some_and(is_stdout);
@@ -81,10 +92,33 @@ pub fn run(args: Args) -> Result<(), String> {
     let warnings = stability::static_warnings(std::slice::from_ref(&check), "");
     // Before the run: an unstable state can make it fail (a growing vibration).
     stability::print(&warnings);
-    let linear = LinearRing::new(matrices, damping.rayleigh())
-        .and_then(|l| l.with_contact(contact.contact()))
-        .map_err(|e| e.to_string())?;
-    let sys = Arc::new(RingQuarterCar::new(Arc::new(linear), car.params()).map_err(|e| e.to_string())?);
+    let sys = if let Some(path) = &footprint_road {
+        if road.road != "flat" {
+            return Err(format!("--footprint-road and --road {}: the footprint's road is the file's", road.road));
+        }
+        let p = *ring.params();
+        let crg_file = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("crg"));
+        let table = if crg_file { crg::read(path, p.b, 0.0) } else { TabulatedRoad::read(path) };
+        let shape = RoadShape::Tabulated(table.map_err(|e| e.to_string())?);
+        let (from, to) = ringtire_vehicle::road::spec::RoadParams {
+            length: speed * run.duration + 2.0 * p.R + 1.0,
+            ..ringtire_vehicle::road::spec::RoadParams::default()
+        }
+        .range(&shape, p.R);
+        let curve =
+            shape.curve(from, to, ringtire_vehicle::road::spec::ROAD_STEP.default).map_err(|e| e.to_string())?;
+        let on_road = OnRoad { footprint: footprint.footprint()?, road: Arc::new(curve), s: 0.0 };
+        let st = ring
+            .stationary_on_road(&on_road, Control::Load(p.F), &NewtonOptions::default())
+            .map_err(|e| e.to_string())?;
+        let fp = FootprintRing::new(st, damping.rayleigh(), None).map_err(|e| e.to_string())?;
+        Arc::new(RingQuarterCar::on_footprint(Arc::new(fp), car.params()).map_err(|e| e.to_string())?)
+    } else {
+        let linear = LinearRing::new(matrices, damping.rayleigh())
+            .and_then(|l| l.with_contact(contact.contact()))
+            .map_err(|e| e.to_string())?;
+        Arc::new(RingQuarterCar::new(Arc::new(linear), car.params()).map_err(|e| e.to_string())?)
+    };
     let res = sys.run_on_road(&profile, speed, run.duration, run.dt, Method::default()).map_err(|e| e.to_string())?;
     if let Some(path) = &csv {
         write_time_csv(
@@ -97,7 +131,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 .map(|((t, z), o)| vec![*t, *z, o.hub_fz, o.hub_z, o.body_z, o.body_acc, o.contact_force]),
         )?;
     }
-    let modes = sys.eigenvalues(2).map_err(|e| e.to_string())?;
+    let modes = if footprint_road.is_some() { Vec::new() } else { sys.eigenvalues(2).map_err(|e| e.to_string())? };
     let load = ring.params().F;
     let peak = |f: &dyn Fn(&CoupledOutputs) -> f64| res.outputs.iter().map(f).fold(0.0f64, |m, x| m.max(x.abs()));
     let summary = CoupledOut {

@@ -33,7 +33,11 @@ struct Fixture {
 }
 
 fn fixture() -> Fixture {
-    let mut inst = initialised("corrupt", &[], &[(i::NODES, 24)]).expect("initialise");
+    fixture_with(&[(i::NODES, 24)])
+}
+
+fn fixture_with(integers: &[(u32, i32)]) -> Fixture {
+    let mut inst = initialised("corrupt", &[], integers).expect("initialise");
     drive(&mut inst, 1, 0.0, H, 200);
     let mut saved = std::ptr::null_mut();
     assert_eq!(inst.get_fmu_state(Some(&mut saved)), Status::Ok);
@@ -218,4 +222,29 @@ fn reset_after_a_refused_state() {
     let mut slot: fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(f.inst.deserialize_raw(Some(&f.blob[..10]), 10, Some(&mut slot)), Status::Error);
     ringtire_robustness::assert_recovers(&mut f.inst, 24, "a refused state");
+}
+
+/// The footprint on a road fed by the master (contact = 3, road = 8): its state carries the fed
+/// road's samples. Every truncation is refused; flips behind a repaired checksum in the samples
+/// (every 7th byte of the last 3200, the fed road's end of the payload) are refused or give a
+/// state that behaves, never a crash; the saved state still repeats its run bit for bit.
+#[test]
+fn a_fed_road_state_refuses_truncations_and_survives_repaired_flips() {
+    let mut f = fixture_with(&[(i::NODES, 32), (i::CONTACT, 3), (i::ROAD, 8)]);
+    let blob = f.blob.clone();
+    for n in (0..blob.len()).step_by(3) {
+        f.judge(&blob[..n], true, &format!("fed road state truncated to {n} of {} bytes", blob.len()));
+    }
+    let (mut refused, mut accepted) = (0, 0);
+    for byte in (blob.len().saturating_sub(3208)..blob.len() - 8).step_by(7) {
+        let mut b = blob.clone();
+        b[byte] ^= 1 << 6;
+        match f.judge(&with_checksum(b), false, &format!("fed road state, byte {byte} bit 6, checksum repaired")) {
+            Status::Error => refused += 1,
+            _ => accepted += 1,
+        }
+    }
+    println!("fed road state, repaired-checksum flips: {refused} refused, {accepted} accepted");
+    assert!(refused + accepted > 400);
+    f.assert_intact("fed road state, after the corruptions");
 }

@@ -37,6 +37,27 @@ position; it moves the far ends of all sidewall springs.</li>
 forward). Both are totals (stationary + dynamic).</li>
 </ul>
 
+<h2>The tyre on a real road (contact = 3)</h2>
+<p>With <code>contact</code> = 3 the ring touches the road along its footprint: a tread layer of
+stiffness <code>kFootprint</code> and damping <code>cFootprint</code> per unit length of ring, sampled
+at <code>contactPoints</code> points per element, pushing along the road's normal at the closest
+point of the road's curve, never pulling, frictionless. The stationary state is solved on the road
+under <code>load</code>; the road then passes under the wheel centre at <code>Omega</code> &middot;
+<code>rollingRadius</code> (0: <code>R</code>), the wheel centre at road position 0 at the start time.
+<code>road</code> chooses the road: 1 flat, 2 cleat, 3 (1 - cos) bump, 4 step, 5 sine, 6 ISO 8608
+random (<code>roadHeight</code>, <code>roadFeatureLength</code>, <code>roadStart</code>,
+<code>roadEdgeRadius</code>, <code>roadFade</code>, <code>roadClass</code>, <code>roadSeed</code>), 7 the
+file <code>roadFile</code> (absolute, or relative to this FMU's <code>resources/</code> folder: a
+two-column table s, z in m, or OpenCRG <code>.crg</code>, of which the ring, being 2-D, takes the height
+along the reference line averaged over the tyre's <code>width</code>, the reference line taken as
+straight), 8 fed by the master: before each step the master sets <code>roadZ</code> to the road height
+<code>roadQueryX</code> ahead of the wheel centre, and the FMU remembers it as the road passes under the
+footprint (communication steps up to 0.01 s). The road is read and sampled at initialisation only.
+Two sample roads are in <code>resources/</code>: <code>cleat-road.crg</code> (10 x 20 mm cleats at 2 m
+and 7 m) and <code>iso8608-class-b.crg</code> (100 m, class B). Outputs: <code>hubMy</code> (the moment
+of the tyre on the rim about the axle, from the tangential sidewall springs), <code>loadedRadius</code>,
+<code>deflection</code>, <code>contactLength</code>, <code>distance</code>.</p>
+
 <h2>Inputs across a communication step</h2>
 <p>FMI 2.0 timing: the value set before <code>fmi2DoStep(t, h)</code> is the input at <code>t</code>.
 The outputs that depend on an input at once show it right after <code>fmi2SetReal</code>, as the

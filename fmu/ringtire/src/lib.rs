@@ -4,6 +4,7 @@
 
 pub mod documentation;
 mod model;
+mod road;
 pub mod variables;
 
 pub use model::RingTire;

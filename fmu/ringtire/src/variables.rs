@@ -12,6 +12,7 @@ use fmi2_cs::{
 };
 use ringtire::dynamics::Extrapolation;
 use ringtire::spec;
+use ringtire_road::spec as road;
 
 /// Real value references.
 pub mod real {
@@ -54,6 +55,24 @@ pub mod real {
     pub const VERTICAL_STIFFNESS: u32 = 43;
     pub const LONGITUDINAL_STIFFNESS: u32 = 44;
     pub const NEWTON_RESIDUAL: u32 = 45;
+    // The footprint contact (contact = 3) and its road.
+    pub const K_FOOTPRINT: u32 = 80;
+    pub const C_FOOTPRINT: u32 = 81;
+    pub const ROLLING_RADIUS: u32 = 82;
+    pub const ROAD_HEIGHT: u32 = 83;
+    pub const ROAD_FEATURE_LENGTH: u32 = 84;
+    pub const ROAD_START: u32 = 85;
+    pub const ROAD_EDGE_RADIUS: u32 = 86;
+    pub const ROAD_FADE: u32 = 87;
+    pub const ROAD_LENGTH: u32 = 88;
+    pub const ROAD_STEP: u32 = 89;
+    // Wheel-centre outputs.
+    pub const HUB_MY: u32 = 90;
+    pub const LOADED_RADIUS: u32 = 91;
+    pub const DEFLECTION: u32 = 92;
+    pub const CONTACT_LENGTH: u32 = 93;
+    pub const DISTANCE: u32 = 94;
+    pub const ROAD_QUERY_X: u32 = 95;
 }
 
 /// Integer value references (distinct from the Real ones, so that model-structure
@@ -65,11 +84,20 @@ pub mod integer {
     pub const NEWTON_ITERATIONS: u32 = 53;
     pub const CONTACT: u32 = 54;
     pub const INPUT_EXTRAPOLATION: u32 = 55;
+    pub const CONTACT_POINTS: u32 = 56;
+    pub const ROAD: u32 = 57;
+    pub const ROAD_CLASS: u32 = 58;
+    pub const ROAD_SEED: u32 = 59;
 }
 
 /// Boolean value references.
 pub mod boolean {
     pub const NONLINEAR: u32 = 60;
+}
+
+/// String value references.
+pub mod string {
+    pub const ROAD_FILE: u32 = 70;
 }
 
 use boolean as b;
@@ -89,6 +117,9 @@ static TYPES: &[TypeDefinition] = &[
     TypeDefinition::real("SidewallStiffness").quantity("StiffnessPerLength").unit("N/m2"),
     types::STIFFNESS,
     types::TIME,
+    types::TORQUE,
+    TypeDefinition::real("FootprintStiffness").quantity("StiffnessPerLength").unit("N/m2"),
+    TypeDefinition::real("FootprintDamping").quantity("DampingPerLength").unit("N.s/m2"),
 ];
 
 static UNITS: &[UnitDefinition] = &[
@@ -104,10 +135,12 @@ static UNITS: &[UnitDefinition] = &[
     unit::S,
     unit::PER_S,
     unit::N_S_PER_M,
+    unit::N_S_PER_M2,
+    unit::N_M,
 ];
 
 /// Everything the stationary state depends on.
-const STATIONARY: [u32; 14] = [
+const STATIONARY: [u32; 30] = [
     r::E,
     r::RHO,
     r::R,
@@ -122,24 +155,40 @@ const STATIONARY: [u32; 14] = [
     i::NODES,
     i::SCHEME,
     b::NONLINEAR,
+    i::CONTACT,
+    r::K_FOOTPRINT,
+    r::C_FOOTPRINT,
+    i::CONTACT_POINTS,
+    i::ROAD,
+    r::ROAD_HEIGHT,
+    r::ROAD_FEATURE_LENGTH,
+    r::ROAD_START,
+    r::ROAD_EDGE_RADIUS,
+    r::ROAD_FADE,
+    i::ROAD_CLASS,
+    i::ROAD_SEED,
+    r::ROAD_LENGTH,
+    r::ROAD_STEP,
+    string::ROAD_FILE,
+    r::ROLLING_RADIUS,
 ];
 
 /// `STATIONARY` followed by the wheel-centre inputs (which move the spring ends).
-const fn with_hub_inputs() -> [u32; 16] {
-    let mut out = [0; 16];
+const fn with_hub_inputs() -> [u32; 32] {
+    let mut out = [0; 32];
     let mut k = 0;
     while k < STATIONARY.len() {
         out[k] = STATIONARY[k];
         k += 1;
     }
-    out[14] = r::HUB_X;
-    out[15] = r::HUB_Z;
+    out[30] = r::HUB_X;
+    out[31] = r::HUB_Z;
     out
 }
 
-static DEPENDS_STATIONARY: [u32; 14] = STATIONARY;
+static DEPENDS_STATIONARY: [u32; 30] = STATIONARY;
 static DEPENDS_CONTACT: [u32; 5] = [r::LOAD, r::K_CONTACT, i::CONTACT, r::ROAD_Z, r::BASE_FZ];
-static DEPENDS_STATIONARY_AND_HUB: [u32; 16] = with_hub_inputs();
+static DEPENDS_STATIONARY_AND_HUB: [u32; 32] = with_hub_inputs();
 /// The hub force and the energy depend on the wheel-centre inputs at once (the sidewall
 /// springs' far ends move with them).
 static DEPENDS_HUB: [u32; 2] = [r::HUB_X, r::HUB_Z];
@@ -170,14 +219,32 @@ static VARIABLES: &[Var] = &[
         .description("Largest internal time step; a communication step is split into equal sub-steps"),
     fixed("rhoInf", r::RHO_INF, "Ratio", 0.9, 0.0, 1.0)
         .description("High-frequency spectral radius of generalised-alpha (integrator = 2)"),
-    // Road contact (contact = 2).
+    // Road contact (contact = 2, 3).
     Var::integer("contact", i::CONTACT, C::Parameter, V::Fixed)
         .start_integer(1)
         .min_integer(1)
-        .max_integer(2)
-        .description("Base condition: 1 prescribed base force (baseFx, baseFz; the paper's), 2 road (contact spring and damper on roadZ; cannot pull)"),
+        .max_integer(3)
+        .description("Base condition: 1 prescribed base force (baseFx, baseFz; the paper's), 2 road under the base node (contact spring and damper on roadZ; cannot pull), 3 footprint on the road `road` (distributed tread layer kFootprint, cFootprint; cannot pull)"),
     parameter(&spec::K_CONTACT, r::K_CONTACT, "Stiffness"),
     parameter(&spec::C_CONTACT, r::C_CONTACT, "Damping"),
+    // The footprint contact (contact = 3) and its road.
+    parameter(&spec::K_FOOTPRINT, r::K_FOOTPRINT, "FootprintStiffness"),
+    parameter(&spec::C_FOOTPRINT, r::C_FOOTPRINT, "FootprintDamping"),
+    integer_parameter(&spec::CONTACT_POINTS, i::CONTACT_POINTS),
+    parameter(&spec::ROLLING_RADIUS, r::ROLLING_RADIUS, "Length"),
+    integer_parameter(&road::ROAD, i::ROAD),
+    parameter(&road::ROAD_HEIGHT, r::ROAD_HEIGHT, "Length"),
+    parameter(&road::ROAD_FEATURE_LENGTH, r::ROAD_FEATURE_LENGTH, "Length"),
+    parameter(&road::ROAD_START, r::ROAD_START, "Length"),
+    parameter(&road::ROAD_EDGE_RADIUS, r::ROAD_EDGE_RADIUS, "Length"),
+    parameter(&road::ROAD_FADE, r::ROAD_FADE, "Length"),
+    integer_parameter(&road::ROAD_CLASS, i::ROAD_CLASS),
+    integer_parameter(&road::ROAD_SEED, i::ROAD_SEED),
+    parameter(&road::ROAD_LENGTH, r::ROAD_LENGTH, "Length"),
+    parameter(&road::ROAD_STEP, r::ROAD_STEP, "Length"),
+    Var::string("roadFile", string::ROAD_FILE, C::Parameter, V::Fixed)
+        .start_string("")
+        .description("Road file of road = 7, absolute or relative to the FMU's resources folder: a two-column table (s, z in m; # comments) or OpenCRG (.crg: the height along the reference line averaged over the tyre width)"),
     integer_parameter(&spec::NODES, i::NODES),
     Var::integer("scheme", i::SCHEME, C::Parameter, V::Fixed)
         .start_integer(1)
@@ -218,7 +285,7 @@ static VARIABLES: &[Var] = &[
     Var::real("roadZ", r::ROAD_Z, C::Input, V::Continuous)
         .declared_type("Length")
         .start(0.0)
-        .description("Road height under the contact point relative to its stationary level (contact = 2)"),
+        .description("Road height relative to its stationary level: under the contact point (contact = 2), at roadQueryX ahead of the wheel centre (contact = 3, road = 8)"),
     // Outputs.
     Var::real("hubFx", r::HUB_FX, C::Output, V::Continuous)
         .declared_type("Force")
@@ -251,7 +318,32 @@ static VARIABLES: &[Var] = &[
         .declared_type("Force")
         .depends_on(&DEPENDS_BASE_AND_ROAD)
         .initially_depends_on(&DEPENDS_CONTACT)
-        .description("Vertical contact force on the base: road contact force (>= 0, zero while airborne) for contact = 2, load + baseFz for contact = 1"),
+        .description("Vertical contact force on the ring: road contact force (>= 0, zero while airborne) for contact = 2 and 3, load + baseFz for contact = 1"),
+    Var::real("hubMy", r::HUB_MY, C::Output, V::Continuous)
+        .declared_type("Torque")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Moment of the ring on the wheel centre about the axle (y, left: positive in the sense of forward rolling), from the tangential sidewall springs and their dampers"),
+    Var::real("loadedRadius", r::LOADED_RADIUS, C::Output, V::Continuous)
+        .declared_type("Length")
+        .depends_on(&DEPENDS_HUB)
+        .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
+        .description("Height of the wheel centre above the road under it (contact = 3; contact = 1, 2: above the base node's ring fibre)"),
+    Var::real("deflection", r::DEFLECTION, C::Output, V::Continuous)
+        .declared_type("Length")
+        .depends_on(&DEPENDS_HUB)
+        .initially_depends_on(&DEPENDS_STATIONARY_AND_HUB)
+        .description("Free radius minus loaded radius (contact = 3: the free radius of the tread's outer surface, R + e/2; contact = 1, 2: R)"),
+    Var::real("contactLength", r::CONTACT_LENGTH, C::Output, V::Continuous)
+        .declared_type("Length")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Length of the contact patches along x (contact = 3; 0 for the point contacts)"),
+    Var::real("distance", r::DISTANCE, C::Output, V::Continuous)
+        .declared_type("Length")
+        .depends_on(&[])
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("Road travelled since the start, Omega rollingRadius t (contact = 3), Omega R t otherwise"),
     // Calculated parameters of the stationary state.
     Var::real("staticBaseU", r::STATIC_BASE_U, C::CalculatedParameter, V::Fixed)
         .declared_type("Length")
@@ -268,11 +360,15 @@ static VARIABLES: &[Var] = &[
     Var::real("verticalStiffness", r::VERTICAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
         .declared_type("Stiffness")
         .initially_depends_on(&DEPENDS_STATIONARY)
-        .description("Static vertical stiffness at the contact point of the loaded, rotating tyre"),
+        .description("Static vertical stiffness of the loaded, rotating tyre: at the contact point (contact = 1, 2), of the footprint on the road, dF/d(deflection) over +-2 % (contact = 3)"),
     Var::real("longitudinalStiffness", r::LONGITUDINAL_STIFFNESS, C::CalculatedParameter, V::Fixed)
         .declared_type("Stiffness")
         .initially_depends_on(&DEPENDS_STATIONARY)
         .description("Static longitudinal stiffness at the contact point of the loaded, rotating tyre"),
+    Var::real("roadQueryX", r::ROAD_QUERY_X, C::CalculatedParameter, V::Fixed)
+        .declared_type("Length")
+        .initially_depends_on(&DEPENDS_STATIONARY)
+        .description("road = 8: how far ahead of the wheel centre (x, forward) the road height roadZ is wanted at every communication point (0 otherwise); communication steps up to 0.01 s keep the footprint on road already fed"),
     Var::real("newtonResidual", r::NEWTON_RESIDUAL, C::CalculatedParameter, V::Fixed)
         .declared_type("Ratio")
         .initially_depends_on(&DEPENDS_STATIONARY)
