@@ -360,7 +360,9 @@ def monolithic(scenario: Scenario, step: float) -> Tuple[History, dict]:
     the two lowest coupled modes, body then wheel hop)."""
     with tempfile.TemporaryDirectory(prefix="ringtire-coupled-") as tmp:
         path = Path(tmp) / "coupled.csv"
-        out = _run_cli(["coupled", *scenario.road.cli_args(), *scenario.cli_model_args(),
+        footprint = int(scenario.tyre_parameters()["contact"]) == CONTACT_FOOTPRINT
+        road = [] if footprint else scenario.road.cli_args()  # the footprint's road is its file
+        out = _run_cli(["coupled", *road, *scenario.cli_model_args(),
                         *_run_args(scenario, step), "--csv", str(path), "--json"])
         history = History.from_csv(path, label=f"monolithic h={step:g}")
     return history, json.loads(out)

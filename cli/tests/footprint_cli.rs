@@ -375,3 +375,48 @@ fn bad_inputs_name_the_parameter_its_value_and_range() {
     assert!(e.contains("cannot read the road file") && e.contains("missing.csv"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `ringtire coupled --footprint-road`: the footprint under the quarter car on a road file. On a
+/// level table the coupled system stays at rest (the stationary state carries (ms + mu) g =
+/// load to round-off: wheel and body within 1e-12 m); over a 10 mm step up the wheel rises by
+/// about 10 mm once the body settles (the static wheel travel follows the road); --road with
+/// --footprint-road is refused in one line.
+#[test]
+fn coupled_on_a_footprint_road() {
+    let dir = temp_dir("coupled");
+    let level = dir.join("level.csv");
+    std::fs::write(&level, "# s z\n-2 0\n40 0\n").unwrap();
+    let csv = dir.join("level_run.csv");
+    let args =
+        ["coupled", "--footprint-road", level.to_str().unwrap(), "--duration", "0.2", "--csv", csv.to_str().unwrap()];
+    stdout(&ringtire(&args));
+    let (header, cols) = columns(&std::fs::read_to_string(&csv).unwrap());
+    let col = |name: &str| &cols[header.iter().position(|h| h == name).unwrap()];
+    let hub = col("hubZ").iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let body = col("bodyZ").iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    assert!(hub < 1e-12 && body < 1e-12, "hub {hub} body {body}");
+    // A 10 mm step up at 1 m, 2 s at 5 m/s (Omega = 5 / R): the wheel ends about 10 mm up.
+    let step = dir.join("step.csv");
+    std::fs::write(&step, "-2 0\n1 0\n1.002 0.01\n40 0.01\n").unwrap();
+    let csv = dir.join("step_run.csv");
+    let omega = format!("{}", 5.0 / 0.285);
+    let args = [
+        "coupled",
+        "--footprint-road",
+        step.to_str().unwrap(),
+        "--Omega",
+        &omega,
+        "--duration",
+        "2.0",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    stdout(&ringtire(&args));
+    let (header, cols) = columns(&std::fs::read_to_string(&csv).unwrap());
+    let hub_z = &cols[header.iter().position(|h| h == "hubZ").unwrap()];
+    let last = *hub_z.last().unwrap();
+    assert!((last - 0.01).abs() < 5e-4, "wheel at {last} m after the step");
+    let err = one_line_error(&["coupled", "--footprint-road", level.to_str().unwrap(), "--road", "bump"]);
+    assert!(err.contains("--footprint-road") && err.contains("--road"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

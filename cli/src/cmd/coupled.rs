@@ -35,7 +35,7 @@ pub struct Args {
     pub footprint: FootprintArgs,
     /// The footprint contact on the road of this file (a two-column table s, z in m, or OpenCRG
     /// .crg), the wheel centre at s = 0 at the start, rolling at Omega R; --road is then flat.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", conflicts_with = "road")]
     pub footprint_road: Option<PathBuf>,
     #[command(flatten)]
     pub car: CarArgs,
@@ -80,7 +80,8 @@ struct CoupledOut {
 pub fn run(args: Args) -> Result<(), String> {
     let Args { model, damping, contact, footprint, footprint_road, car, road, run, csv, json } = args;
     run.steps()?;
-    let profile = road.profile()?;
+    // With the footprint the road is the file's; the coupled inputs' roadZ stays 0.
+    let profile = if footprint_road.is_some() { ringtire_vehicle::RoadProfile::Flat } else { road.profile()? };
     let to_stdout = csv.as_deref().is_some_and(is_stdout);
     if json.json && to_stdout {
         return Err("--json and --csv - would both write to standard output: give --csv a file".into());
@@ -93,9 +94,6 @@ pub fn run(args: Args) -> Result<(), String> {
     // Before the run: an unstable state can make it fail (a growing vibration).
     stability::print(&warnings);
     let sys = if let Some(path) = &footprint_road {
-        if road.road != "flat" {
-            return Err(format!("--footprint-road and --road {}: the footprint's road is the file's", road.road));
-        }
         let p = *ring.params();
         let crg_file = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("crg"));
         let table = if crg_file { crg::read(path, p.b, 0.0) } else { TabulatedRoad::read(path) };

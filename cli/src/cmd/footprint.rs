@@ -73,8 +73,9 @@ pub struct RoadShapeArgs {
         conflicts_with = "road_file"
     )]
     pub road: String,
-    /// A road table: two columns s, z (m), separated by a comma, spaces or a tab; `#` comments
-    /// and blank lines allowed; level beyond its ends.
+    /// A road file: a table of two columns s, z (m), separated by a comma, spaces or a tab (`#`
+    /// comments and blank lines allowed), or OpenCRG (.crg: the height along the reference line
+    /// averaged over the tyre's --width); level beyond its ends.
     #[arg(long, help_heading = ROAD_HEADING, value_name = "FILE")]
     pub road_file: Option<PathBuf>,
     #[command(flatten)]
@@ -123,11 +124,14 @@ pub struct RoadShapeArgs {
 }
 
 impl RoadShapeArgs {
-    /// The road for a wheel centre at `s` on a ring of radius `radius`: the features whose
-    /// position is not given are placed under the wheel.
-    pub fn shape(&self, s: f64, radius: f64) -> Result<RoadShape, String> {
+    /// The road for a wheel centre at `s` on a ring of radius `radius` and width `width` (m): the
+    /// features whose position is not given are placed under the wheel.
+    pub fn shape(&self, s: f64, radius: f64, width: f64) -> Result<RoadShape, String> {
         if let Some(path) = &self.road_file {
-            return TabulatedRoad::read(path).map(RoadShape::Tabulated).map_err(|e| e.to_string());
+            let crg = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("crg"));
+            let table =
+                if crg { ringtire_vehicle::road::crg::read(path, width, 0.0) } else { TabulatedRoad::read(path) };
+            return table.map(RoadShape::Tabulated).map_err(|e| e.to_string());
         }
         let shape = match self.road.as_str() {
             "flat" => RoadShape::Flat,
@@ -215,7 +219,7 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let p = model.checked_params()?;
     let fp = footprint.footprint()?;
-    let shape = road.shape(position, p.R)?;
+    let shape = road.shape(position, p.R, p.b)?;
     let curve = shape.curve(position - 1.5 * p.R, position + 1.5 * p.R, road.road_step).map_err(|e| e.to_string())?;
     let ring = Ring::new(p, model.scheme).map_err(|e| e.to_string())?;
     let control = loaded_radius.map_or(Control::Load(p.F), Control::LoadedRadius);
