@@ -141,29 +141,32 @@ impl FedRoad {
     }
 
     /// Records the height `z` at `s` (a repeated s replaces its height) and forgets the samples
-    /// behind `keep_from` but the last one behind it.
+    /// behind `keep_from` but the last one behind it; a sample the buffer cannot hold is refused
+    /// before anything changes.
     fn record(&mut self, s: f64, z: f64, keep_from: f64) -> Result<(), ModelError> {
+        let last = self.samples.back().map_or(f64::NEG_INFINITY, |l| l.0);
+        if last > s {
+            return Err(ModelError::error(format!(
+                "road = 8: the road position of the query point went back from {last} m to {s} m"
+            )));
+        }
+        let behind = self.samples.iter().skip(1).take_while(|x| x.0 < keep_from).count();
+        let kept = self.samples.len() - behind.min(self.samples.len().saturating_sub(2));
+        if last < s && kept + 1 > MAX_FED_SAMPLES {
+            return Err(ModelError::error(format!(
+                "road = 8: look-ahead buffer overflow: {} road samples between s = {} m and {s} m, at most \
+                 {MAX_FED_SAMPLES} (a communication step this short at this road speed feeds the road more densely \
+                 than the buffer holds: a longer step)",
+                kept + 1,
+                self.samples[self.samples.len() - kept].0
+            )));
+        }
         match self.samples.back_mut() {
-            Some(last) if last.0 == s => last.1 = z,
-            Some(last) if last.0 > s => {
-                return Err(ModelError::error(format!(
-                    "road = 8: the road position of the query point went back from {} m to {s} m",
-                    last.0
-                )));
-            }
+            Some(l) if l.0 == s => l.1 = z,
             _ => self.samples.push_back((s, z)),
         }
         while self.samples.len() > 2 && self.samples[1].0 < keep_from {
             self.samples.pop_front();
-        }
-        if self.samples.len() > MAX_FED_SAMPLES {
-            let (a, b) = (self.samples[0].0, s);
-            return Err(ModelError::error(format!(
-                "road = 8: look-ahead buffer overflow: {} road samples between s = {a} m and {b} m, at most \
-                 {MAX_FED_SAMPLES} (a communication step this short at this road speed feeds the road more densely \
-                 than the buffer holds: a longer step)",
-                self.samples.len()
-            )));
         }
         Ok(())
     }
