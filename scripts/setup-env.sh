@@ -66,7 +66,7 @@ for line in open(sys.argv[1]):
         name, pinned = line.split("==")
         if version(name) != pinned:
             sys.exit(1)
-import fmpy, numpy, pytest, libcosimpy  # noqa: E401,F401  the modules the tests import
+import fmpy, numpy, pytest, libcosimpy, pyopencrg  # noqa: E401,F401  the modules the tests import
 EOF
 }
 

@@ -527,12 +527,19 @@ impl RingTire {
         self.prepared.as_ref().map(|p| &p.2).ok_or_else(|| ModelError::error("model not initialised"))
     }
 
+    /// Publishes the outputs after giving the system this model's fed road (road = 8: after a
+    /// restored FMU state the shared system may hold another's).
     fn publish_outputs(&self, v: &mut Store) -> Result<(), ModelError> {
+        if self.integrator.is_some() {
+            self.prepared()?.feed(&self.fed)?;
+        }
+        self.publish_fed_outputs(v)
+    }
+
+    /// Publishes the outputs, the system's road being already this model's.
+    fn publish_fed_outputs(&self, v: &mut Store) -> Result<(), ModelError> {
         if let Some(it) = &self.integrator {
-            let p = self.prepared()?;
-            // The system's road is this model's (after a restored FMU state too).
-            p.feed(&self.fed)?;
-            publish(&it.outputs(p), v);
+            publish(&it.outputs(self.prepared()?), v);
         }
         Ok(())
     }
@@ -639,7 +646,7 @@ impl Model for RingTire {
             let before = it.factorisations();
             it.advance_along(h, &path).map_err(error)?;
             let st = it.state();
-            let ring = ring_of(it.system().as_ref());
+            let ring = it.system().ring();
             (
                 it.factorisations() != before,
                 it.max_step(),
@@ -675,7 +682,8 @@ impl Model for RingTire {
         } else if amplitude <= 0.5 * range {
             self.warned_amplitude = false;
         }
-        self.publish_outputs(v)
+        // The step fed the road before it advanced.
+        self.publish_fed_outputs(v)
     }
 
     /// First derivatives of the hub forces (through [`LinearRing::hub_force_rate`]) and of the
@@ -685,7 +693,7 @@ impl Model for RingTire {
             .integrator
             .as_ref()
             .ok_or_else(|| ModelError::error("output derivatives are available after fmi2ExitInitializationMode"))?;
-        let (st, ring) = each!(running, it => (it.state(), ring_of(it.system().as_ref())));
+        let (st, ring) = each!(running, it => (it.state(), it.system().ring()));
         match vr {
             r::HUB_FX | r::HUB_FZ => {
                 // The input rates now: those of the path the next step will follow from here
@@ -759,10 +767,6 @@ impl RingOf for FootprintRing {
     fn ring(&self) -> &LinearRing {
         &self.ring
     }
-}
-
-fn ring_of<S: RingOf>(s: &S) -> &LinearRing {
-    s.ring()
 }
 
 #[cfg(test)]
