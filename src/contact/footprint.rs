@@ -116,6 +116,8 @@ pub struct Geometry {
     et: Vec<[f64; 2]>,
     /// R u_R(theta) of each point (x, z).
     reference: Vec<[f64; 2]>,
+    /// The lowest and highest reference x of each element's points.
+    reference_x: Vec<[f64; 2]>,
 }
 
 impl Geometry {
@@ -129,8 +131,12 @@ impl Geometry {
                 let e = frame::e_r(h * (l as f64 + Self::xi_of(k, points)));
                 [R * e[0], R * e[1]]
             })
+            .collect::<Vec<[f64; 2]>>();
+        let reference_x = reference
+            .chunks_exact(points.max(1))
+            .map(|e| e.iter().fold([f64::INFINITY, f64::NEG_INFINITY], |r, x| [r[0].min(x[0]), r[1].max(x[0])]))
             .collect();
-        Self { nodes, points, R, offset, arc: R * h / points as f64, er, et, reference }
+        Self { nodes, points, R, offset, arc: R * h / points as f64, er, et, reference, reference_x }
     }
 
     fn xi_of(k: usize, points: usize) -> f64 {
@@ -169,6 +175,25 @@ impl Geometry {
     pub fn reference_z_min(&self, l: usize) -> f64 {
         let (a, b) = self.element_nodes(l);
         (self.R * self.er[a][1]).min(self.R * self.er[b][1])
+    }
+
+    /// Bounds (lowest, highest) of the road's height within `reach` (m) horizontally of element l's points, whose
+    /// nodes are displaced by (x, z) `dl` and `dr`, for the road placed at `placement` (the
+    /// points' displacements lie between their nodes').
+    #[inline]
+    pub fn road_near(
+        &self,
+        road: &RoadCurve,
+        placement: &Placement,
+        l: usize,
+        dl: [f64; 2],
+        dr: [f64; 2],
+        reach: f64,
+    ) -> (f64, f64) {
+        let [first, last] = self.reference_x[l];
+        let lo = first + dl[0].min(dr[0]) - reach;
+        let hi = last + dl[0].max(dr[0]) + reach;
+        road.height_bounds(placement.s + lo, placement.s + hi)
     }
 
     /// The two nodes of element l.
@@ -307,13 +332,14 @@ impl Footprint {
         elements: &[usize],
         out: &mut Vec<PointForce>,
     ) {
-        let top = road.height_range().0;
         for &l in elements {
             let (a, b) = g.element_nodes(l);
             let (dl, dr) = (displacement(a), displacement(b));
             // Every point of the element lies above the lower of its ends' reference heights plus
-            // the lower of their vertical displacements: skip it if that is out of the road's reach.
+            // the lower of their vertical displacements: skip it if that is out of the reach of
+            // the road near it.
             let lowest = g.reference_z_min(l) + dl[1].min(dr[1]);
+            let (_, top) = g.road_near(road, placement, l, dl, dr, g.offset);
             if placement.height + lowest - top > g.offset {
                 continue;
             }
@@ -360,13 +386,14 @@ impl Footprint {
         screen: &mut Screen<'_>,
         out: &mut Vec<PointForce>,
     ) {
-        let top = road.height_range().0;
         for (e, &l) in elements.iter().enumerate() {
             if screen.skip[e] {
                 continue;
             }
             let (a, b) = g.element_nodes(l);
             let (dl, dr) = (displacement(a), displacement(b));
+            let reach = g.offset + screen.margin;
+            let (bottom, top) = g.road_near(road, placement, l, dl, dr, reach);
             let above = placement.height + g.reference_z_min(l) + dl[1].min(dr[1]) - top - g.offset;
             if above > screen.margin {
                 if screen.record {
@@ -381,7 +408,18 @@ impl Footprint {
                 let xi = g.xi(k);
                 let position = g.position(p, dl, dr);
                 let (s, z) = (placement.s + position[0], placement.height + position[1]);
-                let Some(c) = road.closest(s, z, g.offset + screen.margin) else { continue };
+                // Above the road near the element by more than the reach: nothing within it.
+                if z - top > reach {
+                    continue;
+                }
+                // A level road within the reach: the nearest point is the one below (the search
+                // of RoadCurve::closest would find it among farther ones).
+                let c = if bottom == top && top - z <= reach {
+                    ClosestPoint { distance: z - top, point: [s, top], normal: [0.0, 1.0], at_vertex: false }
+                } else {
+                    let Some(c) = road.closest(s, z, reach) else { continue };
+                    c
+                };
                 clearance = clearance.min(c.distance - g.offset);
                 if c.distance < g.offset {
                     let v = [(1.0 - xi) * vl[0] + xi * vr[0], (1.0 - xi) * vl[1] + xi * vr[1]];
@@ -425,6 +463,46 @@ pub fn total_force(g: &Geometry, forces: &[PointForce]) -> [f64; 2] {
 /// vector's derivative with respect to the point's position or velocity), in the nodes' bases,
 /// per unit length: weight_a weight_b E_a' d E_b / points. Calls `add(row_node, col_node,
 /// block)` for each of the four blocks.
+/// The same for the contact points `forces` (in element order) with the matrix `d(f)` of each,
+/// summed per element before the change of basis: four blocks per element that has points.
+pub fn for_each_element_block(
+    g: &Geometry,
+    forces: &[PointForce],
+    d: impl Fn(&PointForce) -> [[f64; 2]; 2],
+    mut add: impl FnMut(usize, usize, [[f64; 2]; 2]),
+) {
+    let w = 1.0 / g.points as f64;
+    let mut rest = forces;
+    while let Some(first) = rest.first() {
+        let l = first.index / g.points;
+        let count = rest.iter().take_while(|f| f.index / g.points == l).count();
+        // sum_p w_a w_b d_p for (a a, a b, b a, b b).
+        let mut sum = [[[0.0; 2]; 2]; 4];
+        for f in &rest[..count] {
+            let xi = g.xi(f.index % g.points);
+            let dp = d(f);
+            for (sk, weight) in sum.iter_mut().zip([(1.0 - xi) * (1.0 - xi), (1.0 - xi) * xi, xi * (1.0 - xi), xi * xi])
+            {
+                for (row, drow) in sk.iter_mut().zip(&dp) {
+                    for (x, dx) in row.iter_mut().zip(drow) {
+                        *x += weight * dx;
+                    }
+                }
+            }
+        }
+        let (a, b) = g.element_nodes(l);
+        for (k, (ra, cb)) in [(a, a), (a, b), (b, a), (b, b)].into_iter().enumerate() {
+            let (ea, eb, dk) = (g.basis(ra), g.basis(cb), &sum[k]);
+            // E_a' d E_b.
+            let de: [[f64; 2]; 2] =
+                std::array::from_fn(|i| std::array::from_fn(|j| dk[i][0] * eb[0][j] + dk[i][1] * eb[1][j]));
+            let blk = std::array::from_fn(|i| std::array::from_fn(|j| w * (ea[0][i] * de[0][j] + ea[1][i] * de[1][j])));
+            add(ra, cb, blk);
+        }
+        rest = &rest[count..];
+    }
+}
+
 pub fn for_each_block(
     g: &Geometry,
     f: &PointForce,

@@ -94,6 +94,20 @@ impl RoadCurve {
         (self.top, self.bottom)
     }
 
+    /// Bounds (lowest, highest) of the surface's height over [s0, s1] (s0 <= s1): the extreme
+    /// vertices of the segments that cover it (the level continuations beyond the ends at the
+    /// end heights), m. Equal bounds: the road is level there.
+    pub fn height_bounds(&self, s0: f64, s1: f64) -> (f64, f64) {
+        let n = self.s.len();
+        let mut k = self.s.partition_point(|&x| x < s0).saturating_sub(1);
+        let (mut lo, mut hi) = (self.z[k], self.z[k]);
+        while k + 1 < n && self.s[k] <= s1 {
+            k += 1;
+            (lo, hi) = (lo.min(self.z[k]), hi.max(self.z[k]));
+        }
+        (lo, hi)
+    }
+
     /// The height of the road surface at s (linear between vertices; at a vertical wall the
     /// higher of its two ends), m.
     pub fn height(&self, s: f64) -> f64 {

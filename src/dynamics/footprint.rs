@@ -8,14 +8,15 @@
 //! (without contact), the new acceleration is a = a0 + A^-1 E (phi(a) - phi_s), a0 = A^-1 rhs.
 //! Restricted to the candidate dofs S this is a small system, a_S = a0_S + G (phi(a_S) - phi_s)
 //! with G = E' A^-1 E (computed once per step size, one solve per candidate dof), solved by
-//! semi-smooth Newton: the active set and the normals at each iterate, the Newton matrix
-//! I - G Phi (Phi = beta dt^2 dphi/du + gamma dt dphi/dv, non-zero on the active nodes only)
-//! reduced by the capacitance form to the active dofs, its factorisation kept for the step's
-//! next iterations while the active dofs repeat and the iterations converge fast (a chord
-//! iteration), a backtracking line search on the residual. The step is accepted when the
-//! residual stands for less than 1e-6 of the tread layer in displacement; then
-//! a = a0 + A^-1 E (phi - phi_s), one more solve. No factorisation of the full matrix after the
-//! first step of a step size, whatever the active set.
+//! semi-smooth Newton from the acceleration at the start of the step: the active set and the
+//! normals at each iterate, the Newton matrix I - G Phi (Phi = beta dt^2 dphi/du + gamma dt
+//! dphi/dv, non-zero on the active nodes only) reduced by the capacitance form to the active
+//! dofs, its factorisation kept for the step's next iterations while the active dofs repeat and
+//! the iterations converge fast (a chord iteration), a backtracking line search on the residual.
+//! The step is accepted when the residual stands for less than 1e-6 of the tread layer in
+//! displacement; then a = a0 + A^-1 E (phi - phi_s), from the columns of A^-1 E kept with G for a
+//! small ring, else one more solve. No factorisation of the full matrix after the first step of
+//! a step size, whatever the active set; no allocation in a step once its vectors have grown.
 #![allow(non_snake_case)]
 
 use std::sync::{Arc, Mutex, RwLock};
@@ -59,14 +60,61 @@ pub struct FootprintRing {
     /// The highest road height the candidate zone covers, m.
     top: f64,
     cache: Mutex<Vec<Arc<StepData>>>,
+    /// The steps' scratch vectors, one set per step in progress (taken and given back).
+    spare: Mutex<Vec<Workspace>>,
 }
 
-/// Per step size: G = E' A^-1 E, the block of A^-1 on the candidate dofs (row-major).
+/// The vectors a step's contact iteration works in, kept between steps (no allocation in a
+/// step once they have grown).
+#[derive(Default)]
+struct Workspace {
+    b: Vec<f64>,
+    a_s: Vec<f64>,
+    a_first: Vec<f64>,
+    a_try: Vec<f64>,
+    phi: Vec<f64>,
+    trial_phi: Vec<f64>,
+    rho: Vec<f64>,
+    rho_try: Vec<f64>,
+    dphi: Vec<f64>,
+    clearance: Vec<f64>,
+    no_skip: Vec<bool>,
+    skip: Vec<bool>,
+    contacts: Vec<PointForce>,
+    trial_contacts: Vec<PointForce>,
+    act: Vec<usize>,
+    held: Held,
+    psi: Vec<f64>,
+    y: Vec<f64>,
+}
+
+/// Per step size: G = E' A^-1 E, the block of A^-1 on the candidate dofs, row-major (`g`) and
+/// column-major (`gt`: its columns contiguous, for the products G x over a few columns), and
+/// G phi_s; for a system of at most [`Z_SIZE_MAX`] entries, Z = A^-1 E itself (column-major)
+/// and Z phi_s.
 struct StepData {
     dt: f64,
     n: usize,
     scale: f64,
     g: Vec<f64>,
+    gt: Vec<f64>,
+    g_static: Vec<f64>,
+    z: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+/// Largest A^-1 E kept (entries, 8 bytes each: 1 MiB, within a core's L2 cache).
+const Z_SIZE_MAX: usize = 1 << 17;
+
+/// Most non-zero contact forces for which the step's correction A^-1 E (phi - phi_s) is taken
+/// as the combination of the columns of Z rather than a solve: a solve of the block-cyclic
+/// factors costs about 50 instructions per dof (callgrind, N = 128 and 512), a column of Z
+/// about 1.3 per dof.
+const Z_COLUMNS_MAX: usize = 32;
+
+/// y += a x.
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    y.iter_mut().zip(x).for_each(|(y, x)| *y += a * x);
 }
 
 /// The outputs: the ring's, and the contact's.
@@ -155,6 +203,7 @@ impl FootprintRing {
             phi_static,
             border,
             cache: Mutex::new(Vec::new()),
+            spare: Mutex::new(Vec::new()),
         })
     }
 
@@ -282,6 +331,8 @@ impl FootprintRing {
         }
         let m = self.candidate_dofs();
         let mut g = vec![0.0; m * m];
+        let mut gt = vec![0.0; m * m];
+        let mut z = if n * m <= Z_SIZE_MAX { Some(Vec::with_capacity(n * m)) } else { None };
         let mut col = vec![0.0; n];
         for j in 0..m {
             col.iter_mut().for_each(|x| *x = 0.0);
@@ -289,9 +340,24 @@ impl FootprintRing {
             factor.solve_in_place(&mut col)?;
             for i in 0..m {
                 g[i * m + j] = col[self.dof(i)];
+                gt[j * m + i] = col[self.dof(i)];
+            }
+            if let Some(z) = &mut z {
+                z.extend_from_slice(&col);
             }
         }
-        let d = Arc::new(StepData { dt, n, scale, g });
+        let mut g_static = vec![0.0; m];
+        let mut z_static = vec![0.0; n];
+        for (j, &f) in self.phi_static.iter().enumerate() {
+            if f != 0.0 {
+                axpy(&mut g_static, f, &gt[j * m..(j + 1) * m]);
+                if let Some(z) = &z {
+                    axpy(&mut z_static, f, &z[j * n..(j + 1) * n]);
+                }
+            }
+        }
+        let z = z.map(|z| (z, z_static));
+        let d = Arc::new(StepData { dt, n, scale, g, gt, g_static, z });
         if cache.len() >= 6 {
             cache.remove(0);
         }
@@ -324,22 +390,24 @@ impl FootprintRing {
         }
     }
 
-    /// The contact forces phi - phi_s at the candidate dofs' acceleration a_S (into `phi`, with
-    /// the contact points into `contacts`) and the residual rho = a_S - a0_S - G (phi - phi_s).
+    /// The contact forces phi at the candidate dofs' acceleration a_S (into `phi`, with the
+    /// contact points into `contacts`) and the residual rho = a_S - a0_S - G (phi - phi_s) =
+    /// a_S - b - G phi (into `rho`), for `b` = a0_S - G phi_s and `gt` G column-major.
     #[allow(clippy::too_many_arguments)]
     fn contact_residual<I: Signals>(
         &self,
         step: &EndOfStep<'_, I>,
-        g: &[f64],
-        a0: &[f64],
+        gt: &[f64],
+        b: &[f64],
         a_s: &[f64],
         placement: &Placement,
         road: &RoadCurve,
         screen: &mut Screen<'_>,
         contacts: &mut Vec<PointForce>,
         phi: &mut [f64],
-    ) -> Vec<f64> {
-        let m = a0.len();
+        rho: &mut [f64],
+    ) {
+        let m = b.len();
         let (bdt2, gdt) = (step.beta * step.dt * step.dt, step.gamma * step.dt);
         let (geom, q) = (&self.state.geometry, &self.state.q);
         let node_q = |i: usize| {
@@ -369,9 +437,12 @@ impl FootprintRing {
             contacts,
         );
         self.phi(contacts, phi);
-        phi.iter_mut().zip(&self.phi_static).for_each(|(p, s)| *p -= s);
-        let nz: Vec<usize> = (0..m).filter(|&j| phi[j] != 0.0).collect();
-        (0..m).map(|i| a_s[i] - a0[i] - nz.iter().map(|&j| g[i * m + j] * phi[j]).sum::<f64>()).collect()
+        rho.iter_mut().zip(a_s.iter().zip(b)).for_each(|(r, (x, y))| *r = x - y);
+        for (j, &f) in phi.iter().enumerate() {
+            if f != 0.0 {
+                axpy(rho, -f, &gt[j * m..(j + 1) * m]);
+            }
+        }
     }
 }
 
@@ -382,65 +453,64 @@ impl RoadState {
     }
 }
 
-/// LU factors of a small dense matrix (row-major), partial pivoting.
-struct DenseLu {
-    n: usize,
+/// LU factors of the small dense matrix `a` (n x n, row-major) in place, partial pivoting, the
+/// row exchanges into `piv`.
+fn lu_factor(a: &mut [f64], n: usize, piv: &mut Vec<usize>) -> Result<()> {
+    piv.clear();
+    for c in 0..n {
+        let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs())).unwrap_or(c);
+        if !(a[p * n + c].abs() > 0.0 && a[p * n + c].is_finite()) {
+            return Err(Error::Linalg("the footprint contact's capacitance matrix is singular".into()));
+        }
+        piv.push(p);
+        if p != c {
+            for j in 0..n {
+                a.swap(c * n + j, p * n + j);
+            }
+        }
+        let d = 1.0 / a[c * n + c];
+        let (top, below) = a.split_at_mut((c + 1) * n);
+        let pivot_row = &top[c * n + c + 1..(c + 1) * n];
+        for row in below.chunks_exact_mut(n) {
+            let f = row[c] * d;
+            row[c] = f;
+            if f != 0.0 {
+                axpy(&mut row[c + 1..], -f, pivot_row);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Solves with the factors of [`lu_factor`], in place.
+fn lu_solve(a: &[f64], n: usize, piv: &[usize], b: &mut [f64]) {
+    for c in 0..n {
+        b.swap(c, piv[c]);
+        for i in c + 1..n {
+            b[i] -= a[i * n + c] * b[c];
+        }
+    }
+    for c in (0..n).rev() {
+        let mut s = b[c];
+        for j in c + 1..n {
+            s -= a[c * n + j] * b[j];
+        }
+        b[c] = s / a[c * n + c];
+    }
+}
+
+/// The Newton matrix's factorisation within a step (when `valid`), for the active dofs `act` it
+/// was made for (`ma` = 2 per node), with the non-zeros (column, value) of each row of Phi_AA
+/// (block-tridiagonal; the first `ma` rows), G_AA and the LU factors of I - Phi_AA G_AA.
+#[derive(Default)]
+struct Held {
+    valid: bool,
+    act: Vec<usize>,
+    ma: usize,
+    rows: Vec<Vec<(usize, f64)>>,
+    g_aa: Vec<f64>,
     lu: Vec<f64>,
     piv: Vec<usize>,
-}
-
-impl DenseLu {
-    fn factor(mut a: Vec<f64>, n: usize) -> Result<Self> {
-        let mut piv = Vec::with_capacity(n);
-        for c in 0..n {
-            let p = (c..n).max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs())).unwrap_or(c);
-            if !(a[p * n + c].abs() > 0.0 && a[p * n + c].is_finite()) {
-                return Err(Error::Linalg("the footprint contact's capacitance matrix is singular".into()));
-            }
-            piv.push(p);
-            if p != c {
-                for j in 0..n {
-                    a.swap(c * n + j, p * n + j);
-                }
-            }
-            let d = 1.0 / a[c * n + c];
-            for i in c + 1..n {
-                let f = a[i * n + c] * d;
-                a[i * n + c] = f;
-                if f != 0.0 {
-                    for j in c + 1..n {
-                        a[i * n + j] -= f * a[c * n + j];
-                    }
-                }
-            }
-        }
-        Ok(Self { n, lu: a, piv })
-    }
-
-    fn solve(&self, b: &mut [f64]) {
-        let (n, a) = (self.n, &self.lu);
-        for c in 0..n {
-            b.swap(c, self.piv[c]);
-            for i in c + 1..n {
-                b[i] -= a[i * n + c] * b[c];
-            }
-        }
-        for c in (0..n).rev() {
-            let mut s = b[c];
-            for j in c + 1..n {
-                s -= a[c * n + j] * b[j];
-            }
-            b[c] = s / a[c * n + c];
-        }
-    }
-}
-
-/// The Newton matrix's factorisation within a step, for the active dofs it was made for, with
-/// the non-zeros (column, value) of each row of Phi_AA.
-struct Held {
-    act: Vec<usize>,
-    nonzeros: Vec<Vec<(usize, f64)>>,
-    lu: DenseLu,
 }
 
 impl LinearSystem for FootprintRing {
@@ -513,14 +583,67 @@ impl FootprintRing {
             ));
         }
         let data = self.step_data(step.dt, factor, a.len(), scale)?;
+        let mut ws = self.spare.lock().unwrap_or_else(|e| e.into_inner()).pop().unwrap_or_default();
+        let result = self.contact_step(step, &data, &mut ws, factor, a, scale);
+        self.spare.lock().unwrap_or_else(|e| e.into_inner()).push(ws);
+        result
+    }
+
+    /// The contact iteration of [`FootprintRing::end_of_step_in`] in the vectors `ws`.
+    fn contact_step<I: Signals>(
+        &self,
+        step: &EndOfStep<'_, I>,
+        data: &StepData,
+        ws: &mut Workspace,
+        factor: &dyn Solve,
+        a: &mut [f64],
+        scale: f64,
+    ) -> Result<()> {
         let m = self.candidate_dofs();
+        let ne = self.elements.len();
+        let Workspace {
+            b,
+            a_s,
+            a_first,
+            a_try,
+            phi,
+            trial_phi,
+            rho,
+            rho_try,
+            dphi,
+            clearance,
+            no_skip,
+            skip,
+            contacts,
+            trial_contacts,
+            act,
+            held,
+            psi,
+            y,
+        } = ws;
+        held.valid = false;
+        for v in [&mut *phi, &mut *trial_phi, &mut *rho, &mut *rho_try, &mut *dphi, &mut *a_try] {
+            v.clear();
+            v.resize(m, 0.0);
+        }
+        for v in [&mut *no_skip, &mut *skip] {
+            v.clear();
+            v.resize(ne, false);
+        }
+        clearance.clear();
+        clearance.resize(ne, 0.0);
         let (bdt2, gdt) = (step.beta * step.dt * step.dt, step.gamma * step.dt);
         let g_geom = &self.state.geometry;
         let q = &self.state.q;
-        let a0: Vec<f64> = (0..m).map(|j| a[self.dof(j)]).collect();
-        let mut phi = vec![0.0; m];
-        let mut a_s = a0.clone();
-        let mut dphi = vec![0.0; m];
+        // b = a0_S - G phi_s.
+        b.clear();
+        b.extend((0..m).map(|j| a[self.dof(j)] - data.g_static[j]));
+        // The first iterate: the acceleration at the start of the step (the contact forces as
+        // they were, continued; part of the state, so that a restored state continues bit for
+        // bit).
+        a_s.clear();
+        a_s.extend((0..m).map(|j| step.a[self.dof(j)]));
+        a_first.clone_from(a_s);
         let placement = self.placement(step.time);
         let road_now = self.road();
         let road: &RoadCurve = &road_now;
@@ -530,34 +653,28 @@ impl FootprintRing {
         // 1e-6 of the load case's): measured on a 10 mm cleat at 20 km/h, the hub forces differ
         // from those of a 100 times tighter tolerance by 2e-6 of their peaks.
         let tol = 1e-6 * g_geom.offset;
-        let mut contacts = Vec::new();
         let g = &data.g;
         // The candidate elements' clearances at the first iterate: later iterates skip the
         // elements the displacement since then cannot bring into contact.
-        let ne = self.elements.len();
-        let mut clearance = vec![0.0; ne];
-        let no_skip = vec![false; ne];
-        let mut skip = vec![false; ne];
         let margin = SCREEN_MARGIN * g_geom.offset;
-        let mut rho = self.contact_residual(
+        let gt = &data.gt;
+        self.contact_residual(
             step,
-            g,
-            &a0,
-            &a_s,
+            gt,
+            b,
+            a_s,
             &placement,
             road,
-            &mut Screen { margin, skip: &no_skip, clearance: &mut clearance, record: true },
-            &mut contacts,
-            &mut phi,
+            &mut Screen { margin, skip: no_skip, clearance, record: true },
+            contacts,
+            phi,
+            rho,
         );
         let norm = |r: &[f64]| r.iter().fold(0.0f64, |s, x| if x.is_nan() { f64::NAN } else { s.max(x.abs()) });
-        let mut trial_contacts = Vec::new();
-        let mut trial_phi = vec![0.0; m];
-        let mut held: Option<Held> = None;
         let mut fast = false;
         for it in 0..=MAX_CONTACT_ITERATIONS {
             // Converged when the balance holds for the active set of the iterate itself.
-            let size = norm(&rho) * bdt2;
+            let size = norm(rho) * bdt2;
             if size <= tol {
                 break;
             }
@@ -575,8 +692,8 @@ impl FootprintRing {
             }
             // The active dofs (both dofs of every node an active point touches), in candidate
             // numbering, sorted.
-            let mut act: Vec<usize> = Vec::new();
-            for f in &contacts {
+            act.clear();
+            for f in contacts.iter() {
                 let (a1, b1) = g_geom.element_nodes(f.index / g_geom.points);
                 for node in [a1, b1] {
                     let j = 2 * self.local[node];
@@ -590,97 +707,126 @@ impl FootprintRing {
             // the active dofs repeat and the last iteration converged fast (a chord iteration:
             // the corner normals turn a little between iterations); otherwise it is made anew
             // from Phi_AA = beta dt^2 dphi/du + gamma dt dphi/dv on the active dofs.
-            if held.as_ref().is_none_or(|h| h.act != act || !fast) {
+            if !held.valid || held.act != *act || !fast {
                 let ma = 2 * act.len();
+                held.act.clone_from(act);
+                held.ma = ma;
                 let pos = |j: usize| 2 * act.binary_search(&j).unwrap_or(0);
-                let mut big_phi = vec![0.0; ma * ma];
-                for f in &contacts {
-                    let d: [[f64; 2]; 2] = std::array::from_fn(|x| {
+                // Phi_AA, block-tridiagonal, row by row: (column, value).
+                if held.rows.len() < ma {
+                    held.rows.resize_with(ma, Vec::new);
+                }
+                let rows = &mut held.rows[..ma];
+                rows.iter_mut().for_each(Vec::clear);
+                let d = |f: &PointForce| -> [[f64; 2]; 2] {
+                    std::array::from_fn(|x| {
                         std::array::from_fn(|y| bdt2 * f.dforce_dposition[x][y] + gdt * f.dforce_dvelocity[x][y])
-                    });
-                    footprint::for_each_block(g_geom, f, &d, |r, c, blk| {
-                        let (ri, ci) = (pos(2 * self.local[r]), pos(2 * self.local[c]));
-                        for x in 0..2 {
-                            for y in 0..2 {
-                                big_phi[(ri + x) * ma + ci + y] += blk[x][y];
+                    })
+                };
+                footprint::for_each_element_block(g_geom, contacts, d, |r, c, blk| {
+                    let (ri, ci) = (pos(2 * self.local[r]), pos(2 * self.local[c]));
+                    for (row, values) in rows[ri..ri + 2].iter_mut().zip(blk) {
+                        for (y, &value) in values.iter().enumerate() {
+                            match row.iter_mut().find(|e| e.0 == ci + y) {
+                                Some(e) => e.1 += value,
+                                None => row.push((ci + y, value)),
                             }
                         }
-                    });
-                }
-                // Phi_AA is block-tridiagonal: its non-zeros row by row.
-                let nonzeros: Vec<Vec<(usize, f64)>> = (0..ma)
-                    .map(|r| {
-                        (0..ma).filter(|&k| big_phi[r * ma + k] != 0.0).map(|k| (k, big_phi[r * ma + k])).collect()
-                    })
-                    .collect();
-                // (I - Phi_AA G_AA) psi = -Phi_AA rho_A.
-                let mut lhs = vec![0.0; ma * ma];
-                for (r, row) in nonzeros.iter().enumerate() {
-                    for c in 0..ma {
-                        let gc = gl(&act, c);
-                        let s: f64 = row.iter().map(|&(k, v)| v * g[gl(&act, k) * m + gc]).sum();
-                        lhs[r * ma + c] = f64::from(u8::from(r == c)) - s;
                     }
+                });
+                // G_AA, row-major (no rows when no point is active).
+                held.g_aa.clear();
+                held.g_aa.resize(ma * ma, 0.0);
+                for (k, row) in held.g_aa.chunks_exact_mut(ma.max(1)).enumerate() {
+                    let gk = &g[gl(act, k) * m..(gl(act, k) + 1) * m];
+                    row.iter_mut().enumerate().for_each(|(c, x)| *x = gk[gl(act, c)]);
                 }
-                held = Some(Held { lu: DenseLu::factor(lhs, ma)?, act: act.clone(), nonzeros });
+                // (I - Phi_AA G_AA) psi = -Phi_AA rho_A.
+                held.lu.clear();
+                held.lu.resize(ma * ma, 0.0);
+                for (r, row) in held.rows[..ma].iter().enumerate() {
+                    let out = &mut held.lu[r * ma..(r + 1) * ma];
+                    for &(k, v) in row {
+                        axpy(out, -v, &held.g_aa[k * ma..(k + 1) * ma]);
+                    }
+                    out[r] += 1.0;
+                }
+                lu_factor(&mut held.lu, ma, &mut held.piv)?;
+                held.valid = true;
             }
-            let h = held.as_ref().expect("made above");
-            let mut psi: Vec<f64> =
-                h.nonzeros.iter().map(|row| -row.iter().map(|&(k, v)| v * rho[gl(&act, k)]).sum::<f64>()).collect();
-            h.lu.solve(&mut psi);
+            let ma = held.ma;
+            psi.clear();
+            psi.extend(held.rows[..ma].iter().map(|row| -row.iter().map(|&(k, v)| v * rho[gl(act, k)]).sum::<f64>()));
+            lu_solve(&held.lu, ma, &held.piv, psi);
             // delta = -rho + G_{:,A} psi.
-            for i in 0..m {
-                let row = &g[i * m..(i + 1) * m];
-                let mut s = -rho[i];
-                for (k, p) in psi.iter().enumerate() {
-                    s += row[gl(&act, k)] * p;
-                }
-                dphi[i] = s;
+            dphi.iter_mut().zip(rho.iter()).for_each(|(d, r)| *d = -r);
+            for (k, &p) in psi.iter().enumerate() {
+                let c = gl(act, k);
+                axpy(dphi, p, &gt[c * m..(c + 1) * m]);
             }
             // Backtracking on the residual's max-norm: a full step unless it fails to reduce it
             // (an edge point whose damping force changes sign can make the active set cycle).
-            let r0 = norm(&rho);
+            let r0 = norm(rho);
             let mut t = 1.0;
             loop {
-                let a_try: Vec<f64> = a_s.iter().zip(&dphi).map(|(x, d)| x + t * d).collect();
-                // The largest Cartesian displacement of a candidate node since the first iterate.
-                let moved = std::f64::consts::SQRT_2
-                    * bdt2
-                    * a_try.iter().zip(&a0).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-                for (s, c) in skip.iter_mut().zip(&clearance) {
-                    *s = *c > moved;
+                a_try.iter_mut().zip(a_s.iter().zip(dphi.iter())).for_each(|(y, (x, d))| *y = x + t * d);
+                // An element is skipped while the largest Cartesian displacement of its nodes
+                // since the first iterate stays below its clearance.
+                for ((s, c), &l) in skip.iter_mut().zip(clearance.iter()).zip(&self.elements) {
+                    let (na, nb) = g_geom.element_nodes(l);
+                    let (ja, jb) = (2 * self.local[na], 2 * self.local[nb]);
+                    let moved =
+                        [ja, ja + 1, jb, jb + 1].iter().fold(0.0f64, |m, &j| m.max((a_try[j] - a_first[j]).abs()));
+                    *s = *c > std::f64::consts::SQRT_2 * bdt2 * moved;
                 }
-                let rho_try = self.contact_residual(
+                self.contact_residual(
                     step,
-                    g,
-                    &a0,
-                    &a_try,
+                    gt,
+                    b,
+                    a_try,
                     &placement,
                     road,
-                    &mut Screen { margin, skip: &skip, clearance: &mut clearance, record: false },
-                    &mut trial_contacts,
-                    &mut trial_phi,
+                    &mut Screen { margin, skip, clearance, record: false },
+                    trial_contacts,
+                    trial_phi,
+                    rho_try,
                 );
-                let r1 = norm(&rho_try);
+                let r1 = norm(rho_try);
                 if r1 < (1.0 - 1e-4 * t) * r0 || t < 1.0 / 64.0 {
                     fast = t == 1.0 && r1 < 1e-2 * r0;
-                    a_s = a_try;
-                    rho = rho_try;
-                    std::mem::swap(&mut contacts, &mut trial_contacts);
-                    std::mem::swap(&mut phi, &mut trial_phi);
+                    std::mem::swap(a_s, a_try);
+                    std::mem::swap(rho, rho_try);
+                    std::mem::swap(contacts, trial_contacts);
+                    std::mem::swap(phi, trial_phi);
                     break;
                 }
                 t *= 0.5;
             }
         }
-        // a = a0 + A^-1 E (phi - phi_s): one more solve with the same factorisation.
-        if phi.iter().any(|&x| x != 0.0) {
-            let mut y = vec![0.0; a.len()];
-            for (j, &f) in phi.iter().enumerate() {
-                y[self.dof(j)] = scale * f;
+        // a = a0 + A^-1 E (phi - phi_s): nothing to add at the stationary forces (the tyre at rest
+        // in the rolling frame), Z phi - Z phi_s for a few forces, else one more solve with the
+        // same factorisation.
+        let nonzero = phi.iter().filter(|&&x| x != 0.0).count();
+        match &data.z {
+            _ if *phi == self.phi_static => {}
+            Some((z, z_static)) if nonzero <= Z_COLUMNS_MAX => {
+                let n = a.len();
+                for (j, &f) in phi.iter().enumerate() {
+                    if f != 0.0 {
+                        axpy(a, f, &z[j * n..(j + 1) * n]);
+                    }
+                }
+                axpy(a, -1.0, z_static);
             }
-            factor.solve_in_place(&mut y)?;
-            a.iter_mut().zip(&y).for_each(|(x, d)| *x += d);
+            _ => {
+                y.clear();
+                y.resize(a.len(), 0.0);
+                for (j, (&f, &f_s)) in phi.iter().zip(&self.phi_static).enumerate() {
+                    y[self.dof(j)] = scale * (f - f_s);
+                }
+                factor.solve_in_place(y)?;
+                a.iter_mut().zip(y.iter()).for_each(|(x, d)| *x += d);
+            }
         }
         // The border of the candidate zone must stay out of contact.
         let mut outside = Vec::new();

@@ -511,6 +511,7 @@ impl<S: LinearSystem> Integrator<S> {
             alpha_f,
             u_tilde: u_new,
             v_tilde: v_new,
+            a,
             inputs: next,
             rates: &s.rates,
         };

@@ -170,6 +170,8 @@ pub struct EndOfStep<'a, I: Signals> {
     /// The predictors u~, v~.
     pub u_tilde: &'a [f64],
     pub v_tilde: &'a [f64],
+    /// The acceleration at the start of the step (the state's).
+    pub a: &'a [f64],
     /// The inputs at the end of the step and the reported rates.
     pub inputs: &'a I,
     pub rates: &'a I,
