@@ -156,6 +156,27 @@ def test_fmu_state_over_a_cleat_reproduces_the_run_bit_for_bit(fmus):
     other.slave.freeFMUstate(restored)
 
 
+def test_a_road_file_state_carries_its_road(fmus, tmp_path):
+    """A state on a road file (road = 7) carries the road as sampled at initialisation: restored
+    into an instance initialised after the file changed to a flat road, and with the file gone,
+    the run continues over the cleat bit for bit (no file is read after initialisation)."""
+    table = cleat_table(tmp_path / "cleat.csv")
+    params = footprint({"Omega": 20 / 3.6 / R, "road": 7, "roadFile": str(table)})
+    h, n0, n1 = 1e-4, 300, 600
+    a = fmus.initialized(params, name="a")
+    run_inputs(a, h, n0, {}, FORCES)
+    blob = a.slave.serializeFMUstate(a.slave.getFMUstate())
+    first = run_inputs(a, h, n1, {}, FORCES, t0=n0 * h)[1]
+    assert np.ptp(first[:, 1]) > 1000.0  # the cleat passes within the comparison
+    table.write_text("-2 0\n2 0\n")
+    b = fmus.initialized(params, name="b")
+    flat = run_inputs(b, h, n1, {}, FORCES)[1]
+    assert np.ptp(flat[:, 1]) < 1e-6 * LOAD  # b was initialised on the flat road
+    table.unlink()
+    b.slave.setFMUstate(b.slave.deSerializeFMUstate(blob))
+    assert np.array_equal(first, run_inputs(b, h, n1, {}, FORCES, t0=n0 * h)[1])
+
+
 def test_a_start_time_moves_the_road_with_it(fmus):
     """The wheel centre is at s = 0 at the start time, whatever it is: a run from t = 5 s equals
     the run from 0 (the road's origin in time is the start)."""

@@ -104,6 +104,9 @@ struct Prepared {
     start_time: f64,
     /// road = 8: where the master's road heights are wanted and how far the road reaches.
     fed: Option<FedSetup>,
+    /// road = 7: the road file as sampled at initialisation, carried in the FMU state (a
+    /// restored state runs on the road it was saved on, without reading the file again).
+    file_road: Option<Arc<RoadCurve>>,
 }
 
 /// The road fed by the master (road = 8): the geometry of the look-ahead.
@@ -323,7 +326,10 @@ fn log_newton(ctx: &mut Context<'_>, log: &[NewtonRecord]) {
 impl Prepared {
     /// The stationary state and its linearisation, the wheel centre at the stationary place at
     /// time `t0` (s).
-    fn new(v: &Store, ctx: &mut Context<'_>, t0: f64) -> Result<Self, ModelError> {
+    /// The prepared state for the parameters of `v` from the start time `t0`; with the footprint
+    /// on a road file (road = 7), on `file_road` if given (a restored FMU state's) instead of
+    /// the file's.
+    fn new(v: &Store, ctx: &mut Context<'_>, t0: f64, file_road: Option<RoadCurve>) -> Result<Self, ModelError> {
         let s = settings(v)?;
         s.method.validate().map_err(|_| {
             ModelError::error(match s.method {
@@ -348,6 +354,12 @@ impl Prepared {
         let footprint = match s.contact {
             ContactKind::Footprint(f) => f,
             ContactKind::Force | ContactKind::Spring(_) => {
+                if file_road.is_some() {
+                    return Err(ModelError::error(
+                        "model state payload: a road file's profile, but the state's parameter `contact` is not 3 (the \
+                         footprint, the only contact on a road)",
+                    ));
+                }
                 let state = ring.stationary(&opts).map_err(error)?;
                 log_newton(ctx, &state.log);
                 let matrices = ring.linearise(&state);
@@ -379,6 +391,7 @@ impl Prepared {
                     road_speed: omega * s.params.R,
                     start_time: t0,
                     fed: None,
+                    file_road: None,
                 });
             }
         };
@@ -406,9 +419,25 @@ impl Prepared {
                  outside the allowed range (0, inf) m/s"
             )));
         }
-        let curve = road::curve(&road_params, v, ctx, s.params.R, s.params.b)?;
+        let from_file = road_params.road == RoadParams::FILE;
+        let curve = match file_road {
+            Some(c) if from_file => {
+                let line =
+                    format!("road: the road file as the restored FMU state carries it, {} vertices", c.s().len());
+                (c, line)
+            }
+            Some(_) => {
+                return Err(ModelError::error(format!(
+                    "model state payload: a road file's profile, but the state's parameter `road` = {} does not read a                      file (road = 7)",
+                    road_params.road
+                )));
+            }
+            None => road::curve(&road_params, v, ctx, s.params.R, s.params.b)?,
+        };
         ctx.log("logInit", Status::Ok, &curve.1);
-        let on_road = OnRoad { footprint, road: Arc::new(curve.0), s: 0.0 };
+        let road = Arc::new(curve.0);
+        let file_road = from_file.then(|| road.clone());
+        let on_road = OnRoad { footprint, road, s: 0.0 };
         let state = ring.stationary_on_road(&on_road, Control::Load(s.params.F), &opts).map_err(error)?;
         let matrices_stiffness = state.linearise().contact_stiffness().map_err(error)?;
         let q = &state.q;
@@ -455,6 +484,7 @@ impl Prepared {
             road_speed,
             start_time: t0,
             fed,
+            file_road,
         })
     }
 
@@ -518,7 +548,7 @@ impl RingTire {
         {
             return Ok(p.clone());
         }
-        let p = Arc::new(Prepared::new(v, ctx, t0)?);
+        let p = Arc::new(Prepared::new(v, ctx, t0, None)?);
         self.prepared = Some((revision, t0.to_bits(), p.clone()));
         Ok(p)
     }
@@ -560,7 +590,8 @@ impl RingTire {
 /// state. 5: the ring's five inputs (baseFx, baseFz, hubX, hubZ, roadZ) instead of a slot for
 /// every system's six (a state of version 4 is refused by name). 6: the start time (the road's
 /// origin in time) before the integrator state, the fed road's samples (road = 8) after it.
-const PAYLOAD_VERSION: u32 = 6;
+/// 7: the road file's profile (road = 7) after the start time.
+const PAYLOAD_VERSION: u32 = 7;
 
 /// The vibration amplitude (as a fraction of R) above which a warning is logged.
 const AMPLITUDE_WARNING: f64 = 0.05;
@@ -713,8 +744,13 @@ impl Model for RingTire {
 
     fn save_state(&self, out: &mut Vec<u8>) {
         let t0 = self.prepared.as_ref().map_or(0.0, |p| p.2.start_time);
+        let file_road = self.prepared.as_ref().and_then(|p| p.2.file_road.clone());
         save_running(out, self.integrator.as_ref(), |w, running| {
             w.f64(t0);
+            // road = 7: the road file as sampled at initialisation (empty otherwise).
+            let (s, z) = file_road.as_deref().map_or((&[][..], &[][..]), |c| (c.s(), c.z()));
+            w.f64s(s);
+            w.f64s(z);
             each!(running, it => dynamics_fmu::save(w, it, &self.samples));
             let (s, z): (Vec<f64>, Vec<f64>) = self.fed.samples.iter().copied().unzip();
             w.f64s(&s);
@@ -728,7 +764,19 @@ impl Model for RingTire {
             // The matrices are rebuilt from the parameters (deterministic: bit-identical) and the
             // saved start time; the time, with the rest of the state, is the saved one.
             let t0 = r.f64("the start time")?;
-            let p = model.prepare(v, ctx, t0)?;
+            // The road file's profile (road = 7), carried by the state: no file is read.
+            let at = r.position();
+            let s = r.f64s("the road file's positions")?;
+            let z = r.f64s_exact("the road file's heights", s.len())?;
+            let file_road = if s.is_empty() {
+                None
+            } else {
+                Some(RoadCurve::tabulated(s, z).map_err(|e| {
+                    ModelError::error(format!("model state payload: the road file's profile at offset {at}: {e}"))
+                })?)
+            };
+            let p = Arc::new(Prepared::new(v, ctx, t0, file_road)?);
+            model.prepared = Some((v.parameter_revision(), t0.to_bits(), p.clone()));
             let mut running = p.start(v, 0.0)?;
             model.samples = each!(&mut running, it => dynamics_fmu::restore(r, it)?);
             let at = r.position();

@@ -1,7 +1,8 @@
 //! The road of the footprint contact (contact = 3) from the FMU's parameters: a built-in shape,
 //! or a road file found through `fmuResourceLocation`, sampled into the polyline the contact
-//! sees. Read once, when the stationary state is prepared (initialisation, or the rebuild of a
-//! deserialised FMU state); never during a step.
+//! sees. Read once, when the stationary state is prepared at initialisation; an FMU state
+//! carries the road file's profile as it was sampled then, so that neither a step nor a restored
+//! state reads a file.
 
 use std::path::{Path, PathBuf};
 
