@@ -7,6 +7,8 @@
 #                    uses ($CC or cc) compiles that test's driver with its flags; else apt
 #   need_venv      - .venv whose python imports every package of tests/python/requirements.txt
 #                    at the pinned version (python3-venv through apt if venv creation fails)
+#   need_zig       - .venv's cargo-zigbuild and zig (scripts/build-requirements.txt) at the pinned
+#                    versions, each run: the very programs scripts/build-fmu links with
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null 2>&1; then sudo "$@"; else
@@ -86,4 +88,23 @@ need_venv() {
   echo "== installing the pinned Python packages of $req into .venv"
   .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off -r "$req"
   venv_complete "$req" || { echo ".venv still lacks a package of $req" >&2; return 1; }
+}
+
+# True when .venv's cargo-zigbuild and ziglang's zig run at the versions build-requirements.txt pins.
+zig_complete() {
+  local req=scripts/build-requirements.txt
+  [ -x .venv/bin/cargo-zigbuild ] && [ -x .venv/bin/python ] || return 1
+  local want_cz want_zig
+  want_cz=$(sed -n 's/^cargo-zigbuild==//p' "$req")
+  want_zig=$(sed -n 's/^ziglang==//p' "$req")
+  [ "$(.venv/bin/cargo-zigbuild --version 2>/dev/null)" = "cargo-zigbuild $want_cz" ] || return 1
+  [ "$(.venv/bin/python -m ziglang version 2>/dev/null)" = "$want_zig" ] || return 1
+}
+
+need_zig() {
+  need_venv
+  if zig_complete; then return 0; fi
+  echo "== installing cargo-zigbuild and zig (scripts/build-requirements.txt) into .venv"
+  .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off -r scripts/build-requirements.txt
+  zig_complete || { echo ".venv's cargo-zigbuild or zig does not run at the pinned version" >&2; return 1; }
 }

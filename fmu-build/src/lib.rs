@@ -92,22 +92,47 @@ pub fn model_description(spec: &FmuSpec) -> Result<String, String> {
 pub const PROFILE: &str = "fmu-release";
 
 /// Builds the shared libraries of `specs` in release (one cargo invocation) and returns their
-/// paths in the same order.
-pub fn build_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> {
+/// paths in the same order: with the host's linker, or, for `glibc` = Some("2.17") (a version
+/// major.minor), with `cargo zigbuild` against that glibc's symbol versions (cargo-zigbuild and
+/// zig on PATH: scripts/build-fmu puts them there).
+pub fn build_libraries(specs: &[FmuSpec], glibc: Option<&str>) -> Result<Vec<PathBuf>, String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(workspace_root()).args(["build", "--profile", PROFILE]);
+    cmd.current_dir(workspace_root());
+    let dir = match glibc {
+        None => {
+            cmd.args(["build", "--profile", PROFILE]);
+            target_dir().join(PROFILE)
+        }
+        Some(v) => {
+            let valid = v.split_once('.').is_some_and(|(a, b)| {
+                !a.is_empty() && !b.is_empty() && a.bytes().chain(b.bytes()).all(|c| c.is_ascii_digit())
+            });
+            if !valid {
+                return Err(format!("--glibc {v}: expected a glibc version major.minor, e.g. 2.17"));
+            }
+            let triple = "x86_64-unknown-linux-gnu";
+            cmd.args(["zigbuild", "--profile", PROFILE, "--target", &format!("{triple}.{v}")]);
+            target_dir().join(triple).join(PROFILE)
+        }
+    };
     for s in specs {
         cmd.args(["-p", s.cdylib_package]);
     }
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if !status.success() {
-        return Err(format!("cargo build of the FMU libraries failed ({status})"));
+        return Err(match glibc {
+            None => format!("cargo build of the FMU libraries failed ({status})"),
+            Some(_) => format!(
+                "cargo zigbuild of the FMU libraries failed ({status}); cargo-zigbuild and zig must be on PATH \
+                 (scripts/build-fmu installs them into .venv and runs this)"
+            ),
+        });
     }
     specs
         .iter()
         .map(|s| {
-            let lib = target_dir().join(PROFILE).join(format!("lib{}.so", s.cdylib_name));
+            let lib = dir.join(format!("lib{}.so", s.cdylib_name));
             if lib.is_file() { Ok(lib) } else { Err(format!("{} was not built", lib.display())) }
         })
         .collect()

@@ -2,6 +2,8 @@
 //!
 //! ```text
 //! cargo run -p fmu-build --release                            # build and package
+//! cargo run -p fmu-build --release -- --glibc 2.17             # linux64 for glibc >= 2.17 (cargo zigbuild;
+//!                                                              #   scripts/build-fmu installs it and runs this)
 //! cargo run -p fmu-build --release -- --out DIR               # another output directory
 //! cargo run -p fmu-build --release -- --write-model-description  # refresh modelDescription/
 //! cargo run -p fmu-build --release -- --write-docs            # refresh docs/campbell.svg, docs/frf.svg
@@ -14,14 +16,16 @@ fn run() -> Result<(), String> {
     let mut out = fmu_build::target_dir().join("fmu");
     let mut write_description = false;
     let mut write_docs = false;
+    let mut glibc = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
             "--write-model-description" => write_description = true,
             "--write-docs" => write_docs = true,
+            "--glibc" => glibc = Some(args.next().ok_or("--glibc needs a glibc version, e.g. 2.17")?),
             "-h" | "--help" => {
-                println!("usage: fmu-build [--out DIR] [--write-model-description] [--write-docs]");
+                println!("usage: fmu-build [--out DIR] [--glibc VERSION] [--write-model-description] [--write-docs]");
                 return Ok(());
             }
             other => return Err(format!("unknown argument `{other}` (see --help)")),
@@ -54,7 +58,7 @@ fn run() -> Result<(), String> {
             println!("wrote {}", path.display());
         }
     }
-    let libraries = fmu_build::build_libraries(&specs)?;
+    let libraries = fmu_build::build_libraries(&specs, glibc.as_deref())?;
     for (spec, lib) in specs.iter().zip(&libraries) {
         let fmu = fmu_build::write_fmu(spec, lib, &out)?;
         println!("wrote {}", fmu.display());

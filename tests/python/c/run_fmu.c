@@ -1,0 +1,109 @@
+/* Runs RingTire.so as a simulator does (dlopen, the FMI 2.0 calling sequence) and prints its
+ * wheel-centre forces, for tests/python/test_glibc.py: the same program runs under the host's
+ * glibc and under Debian 11's (its loader and C library), and the numbers must agree.
+ *
+ * Usage: run_fmu LIBRARY GUID default|forced   a run of 0.2 s at h = 1e-4 s with the default
+ *                                              parameters (forced: baseFz = 100 sin(2 pi 150 t) N)
+ *                                              printing "t hubFx hubFz" every step (%.17g)
+ *        run_fmu LIBRARY load                  dlopen and fmi2GetVersion only (any FMU)
+ * The first line names the C library the program runs on ("glibc 2.31").
+ * Exit status 0 when every call returned fmi2OK. */
+#define _GNU_SOURCE
+#include <dlfcn.h>
+#include <gnu/libc-version.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef void *fmi2Component;
+typedef unsigned int fmi2ValueReference;
+typedef int fmi2Status;
+typedef struct {
+    void (*logger)(void *, const char *, fmi2Status, const char *, const char *, ...);
+    void *(*allocateMemory)(size_t, size_t);
+    void (*freeMemory)(void *);
+    void (*stepFinished)(void *, fmi2Status);
+    void *componentEnvironment;
+} fmi2CallbackFunctions;
+
+/* Value references of the RingTire variable table (fmu/ringtire/src/variables.rs). */
+enum { VR_BASE_FZ = 21, VR_HUB_FX = 30, VR_HUB_FZ = 31 };
+
+static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *message, ...) {
+    (void)env;
+    (void)name;
+    (void)category;
+    if (status > 1) fprintf(stderr, "run_fmu: FMU message (status %d): %s\n", status, message);
+}
+
+static void *sym(void *so, const char *name) {
+    void *p = dlsym(so, name);
+    if (p == NULL) {
+        fprintf(stderr, "run_fmu: %s not exported: %s\n", name, dlerror());
+        exit(2);
+    }
+    return p;
+}
+
+#define CHECK(call)                                                           \
+    do {                                                                      \
+        if ((call) != 0) {                                                    \
+            fprintf(stderr, "run_fmu: %s did not return fmi2OK\n", #call);   \
+            return 1;                                                         \
+        }                                                                     \
+    } while (0)
+
+int main(int argc, char **argv) {
+    if (argc < 3) {
+        fprintf(stderr, "usage: run_fmu LIBRARY GUID default|forced | run_fmu LIBRARY load\n");
+        return 2;
+    }
+    printf("glibc %s\n", gnu_get_libc_version());
+    void *so = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (so == NULL) {
+        fprintf(stderr, "run_fmu: dlopen failed: %s\n", dlerror());
+        return 3;
+    }
+    const char *(*GetVersion)(void) = (const char *(*)(void))sym(so, "fmi2GetVersion");
+    if (strcmp(argv[2], "load") == 0) {
+        printf("fmi2GetVersion %s\n", GetVersion());
+        return 0;
+    }
+    if (argc != 4) return 2;
+    int forced = strcmp(argv[3], "forced") == 0;
+    fmi2Component (*Instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int,
+                                 int) = sym(so, "fmi2Instantiate");
+    fmi2Status (*SetupExperiment)(fmi2Component, int, double, double, int, double) = sym(so, "fmi2SetupExperiment");
+    fmi2Status (*Enter)(fmi2Component) = sym(so, "fmi2EnterInitializationMode");
+    fmi2Status (*Exit)(fmi2Component) = sym(so, "fmi2ExitInitializationMode");
+    fmi2Status (*SetReal)(fmi2Component, const fmi2ValueReference *, size_t, const double *) = sym(so, "fmi2SetReal");
+    fmi2Status (*GetReal)(fmi2Component, const fmi2ValueReference *, size_t, double *) = sym(so, "fmi2GetReal");
+    fmi2Status (*DoStep)(fmi2Component, double, double, int) = sym(so, "fmi2DoStep");
+    fmi2Status (*Terminate)(fmi2Component) = sym(so, "fmi2Terminate");
+    void (*FreeInstance)(fmi2Component) = sym(so, "fmi2FreeInstance");
+    static const fmi2CallbackFunctions callbacks = {logger, NULL, NULL, NULL, NULL};
+    fmi2Component c = Instantiate("run", 1, argv[2], "file:///nowhere", &callbacks, 0, 0);
+    if (c == NULL) {
+        fprintf(stderr, "run_fmu: fmi2Instantiate failed\n");
+        return 1;
+    }
+    CHECK(SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0));
+    CHECK(Enter(c));
+    CHECK(Exit(c));
+    const fmi2ValueReference in = VR_BASE_FZ, out[2] = {VR_HUB_FX, VR_HUB_FZ};
+    const double h = 1e-4;
+    for (int k = 0; k <= 2000; k++) {
+        double t = k * h, y[2];
+        if (forced) {
+            double f = 100.0 * sin(2.0 * M_PI * 150.0 * t);
+            CHECK(SetReal(c, &in, 1, &f));
+        }
+        CHECK(GetReal(c, out, 2, y));
+        printf("%.17g %.17g %.17g\n", t, y[0], y[1]);
+        if (k < 2000) CHECK(DoStep(c, t, h, 1));
+    }
+    CHECK(Terminate(c));
+    FreeInstance(c);
+    return 0;
+}
