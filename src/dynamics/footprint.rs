@@ -650,8 +650,9 @@ impl FootprintRing {
         let fp = self.state.footprint();
         // Converged when the displacement the residual stands for, beta dt^2 rho, is below 1e-6 of
         // the tread layer (5 nm for e = 10 mm; the contact force it stands for, kc times that, is
-        // 1e-6 of the load case's): measured on a 10 mm cleat at 20 km/h, the hub forces differ
-        // from those of a 100 times tighter tolerance by 2e-6 of their peaks.
+        // 1e-6 of the load case's): measured on a 10 mm cleat at 20 km/h (N = 128), the hub forces
+        // differ from those of a 100 times tighter tolerance by 4.5e-6 (Fx) and 2.7e-7 (Fz) of
+        // their peaks, and grow in proportion to a looser one (4.5e-5 and 5.7e-6 at 10 times).
         let tol = 1e-6 * g_geom.offset;
         let g = &data.g;
         // The candidate elements' clearances at the first iterate: later iterates skip the

@@ -131,24 +131,26 @@ def test_the_binaries_load_on_debian_11s_glibc(name, bullseye, run_fmu, tmp_path
     assert lines == ["glibc 2.31", "fmi2GetVersion 2.0"], lines
 
 
-@pytest.mark.parametrize("mode", ["default", "forced"])
-def test_ringtire_on_debian_11s_glibc_runs_as_on_the_host(mode, bullseye, run_fmu, tmp_path):
-    """0.2 s with the default parameters, unforced (hubFz = the load) and under a 150 Hz base
-    force: the same hub forces on Debian 11's glibc as on the host's, to 1e-12 of their peak."""
+@pytest.mark.parametrize("name, mode", [("RingTire", "default"), ("RingTire", "forced"), ("QuarterCar", "quarter-car")])
+def test_the_fmus_on_debian_11s_glibc_run_as_on_the_host(name, mode, bullseye, run_fmu, tmp_path):
+    """0.2 s at h = 1e-4 s with the default parameters: RingTire unforced (hubFz = the load) and
+    under a 150 Hz base force, QuarterCar under a 10 Hz hub force; the same outputs on Debian
+    11's glibc as on the host's, to 1e-12 of their peaks."""
     loader, libdir = bullseye
-    so, gid = str(unpacked("RingTire", tmp_path)), guid("RingTire")
+    so, gid = str(unpacked(name, tmp_path)), guid(name)
     host = run([str(run_fmu), so, gid, mode])
     old = run([str(loader), "--library-path", str(libdir), str(run_fmu), so, gid, mode])
     assert old[0] == "glibc 2.31" and host[0] != old[0], (host[0], old[0])
     a = np.array([[float(x) for x in line.split()] for line in host[1:]])
     b = np.array([[float(x) for x in line.split()] for line in old[1:]])
     assert a.shape == b.shape == (2001, 3)
-    for j, output in ((1, "hubFx"), (2, "hubFz")):
-        scale = max(np.max(np.abs(a[:, j])), 1.0)
-        assert np.max(np.abs(a[:, j] - b[:, j])) <= 1e-12 * scale, output
-    load = a[0, 2]
-    assert load > 1000.0
+    for j in (1, 2):
+        scale = np.max(np.abs(a[:, j]))  # (0 for an output that stays 0: then equal exactly)
+        assert np.max(np.abs(a[:, j] - b[:, j])) <= 1e-12 * scale, (name, mode, j)
     if mode == "default":
-        assert np.max(np.abs(a[:, 2] - load)) <= 1e-10 * load
-    else:
+        load = a[0, 2]
+        assert load > 1000.0 and np.max(np.abs(a[:, 2] - load)) <= 1e-10 * load
+    elif mode == "forced":
         assert np.ptp(a[:, 2]) > 10.0  # the 100 N base force reaches the hub
+    else:
+        assert np.ptp(a[:, 1]) > 1e-4  # the hub moves under the 500 N swing

@@ -1,11 +1,13 @@
-/* Runs RingTire.so as a simulator does (dlopen, the FMI 2.0 calling sequence) and prints its
- * wheel-centre forces, for tests/python/test_glibc.py: the same program runs under the host's
+/* Runs RingTire.so or QuarterCar.so as a simulator does (dlopen, the FMI 2.0 calling sequence)
+ * and prints two outputs, for tests/python/test_glibc.py: the same program runs under the host's
  * glibc and under Debian 11's (its loader and C library), and the numbers must agree.
  *
- * Usage: run_fmu LIBRARY GUID default|forced   a run of 0.2 s at h = 1e-4 s with the default
- *                                              parameters (forced: baseFz = 100 sin(2 pi 150 t) N)
- *                                              printing "t hubFx hubFz" every step (%.17g)
- *        run_fmu LIBRARY load                  dlopen and fmi2GetVersion only (any FMU)
+ * Usage: run_fmu LIBRARY GUID MODE   a run of 0.2 s at h = 1e-4 s with the default parameters,
+ *                                    printing "t y1 y2" every step (%.17g); MODE:
+ *          default                   RingTire unforced: y = hubFx, hubFz
+ *          forced                    RingTire, baseFz = 100 sin(2 pi 150 t) N: y = hubFx, hubFz
+ *          quarter-car               QuarterCar, hubFz = 3000 + 500 sin(2 pi 10 t) N: y = hubZ, bodyZ
+ *        run_fmu LIBRARY load        dlopen and fmi2GetVersion only (any FMU)
  * The first line names the C library the program runs on ("glibc 2.31").
  * Exit status 0 when every call returned fmi2OK. */
 #define _GNU_SOURCE
@@ -27,8 +29,10 @@ typedef struct {
     void *componentEnvironment;
 } fmi2CallbackFunctions;
 
-/* Value references of the RingTire variable table (fmu/ringtire/src/variables.rs). */
+/* Value references of the variable tables (fmu/ringtire/src/variables.rs,
+ * fmu/quarter-car/src/variables.rs). */
 enum { VR_BASE_FZ = 21, VR_HUB_FX = 30, VR_HUB_FZ = 31 };
+enum { QC_HUB_FZ = 10, QC_HUB_Z = 20, QC_BODY_Z = 21 };
 
 static void logger(void *env, const char *name, fmi2Status status, const char *category, const char *message, ...) {
     (void)env;
@@ -71,7 +75,11 @@ int main(int argc, char **argv) {
         return 0;
     }
     if (argc != 4) return 2;
-    int forced = strcmp(argv[3], "forced") == 0;
+    int forced = strcmp(argv[3], "forced") == 0, quarter = strcmp(argv[3], "quarter-car") == 0;
+    if (!forced && !quarter && strcmp(argv[3], "default") != 0) {
+        fprintf(stderr, "run_fmu: unknown mode %s\n", argv[3]);
+        return 2;
+    }
     fmi2Component (*Instantiate)(const char *, int, const char *, const char *, const fmi2CallbackFunctions *, int,
                                  int) = sym(so, "fmi2Instantiate");
     fmi2Status (*SetupExperiment)(fmi2Component, int, double, double, int, double) = sym(so, "fmi2SetupExperiment");
@@ -91,12 +99,13 @@ int main(int argc, char **argv) {
     CHECK(SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0));
     CHECK(Enter(c));
     CHECK(Exit(c));
-    const fmi2ValueReference in = VR_BASE_FZ, out[2] = {VR_HUB_FX, VR_HUB_FZ};
+    const fmi2ValueReference in = quarter ? QC_HUB_FZ : VR_BASE_FZ;
+    const fmi2ValueReference out[2] = {quarter ? QC_HUB_Z : VR_HUB_FX, quarter ? QC_BODY_Z : VR_HUB_FZ};
     const double h = 1e-4;
     for (int k = 0; k <= 2000; k++) {
         double t = k * h, y[2];
-        if (forced) {
-            double f = 100.0 * sin(2.0 * M_PI * 150.0 * t);
+        if (forced || quarter) {
+            double f = forced ? 100.0 * sin(2.0 * M_PI * 150.0 * t) : 3000.0 + 500.0 * sin(2.0 * M_PI * 10.0 * t);
             CHECK(SetReal(c, &in, 1, &f));
         }
         CHECK(GetReal(c, out, 2, y));
