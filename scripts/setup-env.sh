@@ -9,6 +9,10 @@
 #                    at the pinned version (python3-venv through apt if venv creation fails)
 #   need_zig       - .venv's cargo-zigbuild and zig (scripts/build-requirements.txt) at the pinned
 #                    versions, each run: the very programs scripts/build-fmu links with
+#   need_win64     - what the win64 build and its Wine tests use: /usr/bin/cargo and /usr/bin/rustc
+#                    from Debian's cargo-web/rustc-web with the standard library's source
+#                    (rust-web-src) where -Zbuild-std looks for it, x86_64-w64-mingw32-gcc linking
+#                    a DLL, wine64 running; else apt (without recommends)
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null 2>&1; then sudo "$@"; else
@@ -107,4 +111,35 @@ need_zig() {
   echo "== installing cargo-zigbuild and zig (scripts/build-requirements.txt) into .venv"
   .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off -r scripts/build-requirements.txt
   zig_complete || { echo ".venv's cargo-zigbuild or zig does not run at the pinned version" >&2; return 1; }
+}
+
+# The win64 toolchain: Debian's rustc-web and cargo-web (not the rustup toolchain, which has no
+# standard library for x86_64-pc-windows-gnu), rust-web-src, mingw-w64's gcc, and Wine for the tests.
+WIN64_PACKAGES=(rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64 wine64)
+
+win64_complete() {
+  /usr/bin/rustc --version 2>/dev/null | grep -q '^rustc 1\.96' || return 1
+  /usr/bin/cargo --version 2>/dev/null | grep -q '^cargo 1\.96' || return 1
+  [ -f "$(/usr/bin/rustc --print sysroot)/lib/rustlib/src/rust/library/std/Cargo.toml" ] || return 1
+  local dir
+  dir=$(mktemp -d) || return 1
+  printf '__declspec(dllexport) int f(void) { return 1; }\n' > "$dir/f.c"
+  x86_64-w64-mingw32-gcc -shared -o "$dir/f.dll" "$dir/f.c" >/dev/null 2>&1
+  local rc=$?
+  rm -rf "$dir"
+  [ $rc -eq 0 ] || return 1
+  wine64_bin --version >/dev/null 2>&1
+}
+
+# Debian's wine64 package puts the loader in /usr/lib/wine (the `wine` package adds /usr/bin/wine64).
+wine64_bin() {
+  if command -v wine64 >/dev/null 2>&1; then wine64 "$@"; else /usr/lib/wine/wine64 "$@"; fi
+}
+
+need_win64() {
+  if win64_complete; then return 0; fi
+  echo "== apt-get install --no-install-recommends ${WIN64_PACKAGES[*]}"
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${WIN64_PACKAGES[@]}"
+  win64_complete || { echo "the win64 toolchain (${WIN64_PACKAGES[*]}) still does not work after installing it" >&2; return 1; }
 }

@@ -138,6 +138,51 @@ pub fn build_libraries(specs: &[FmuSpec], glibc: Option<&str>) -> Result<Vec<Pat
         .collect()
 }
 
+/// The Rust toolchain that builds the win64 binaries: Debian's `rustc-web` and `cargo-web` (1.96,
+/// with `rust-web-src`, the standard library's source that `-Zbuild-std` compiles for the
+/// target), linked by `x86_64-w64-mingw32-gcc` (`gcc-mingw-w64-x86-64`); the rustup toolchain has
+/// no standard library for x86_64-pc-windows-gnu. `RINGTIRE_WIN64_CARGO` and
+/// `RINGTIRE_WIN64_RUSTC` name others.
+pub const WIN64_CARGO: &str = "/usr/bin/cargo";
+pub const WIN64_RUSTC: &str = "/usr/bin/rustc";
+
+/// Builds the win64 DLLs of `specs` (x86_64-pc-windows-gnu, the standard library built from
+/// source, into `target/win64/`) and returns their paths in the same order.
+pub fn build_win64_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> {
+    let cargo = std::env::var_os("RINGTIRE_WIN64_CARGO").unwrap_or_else(|| WIN64_CARGO.into());
+    let rustc = std::env::var_os("RINGTIRE_WIN64_RUSTC").unwrap_or_else(|| WIN64_RUSTC.into());
+    let triple = "x86_64-pc-windows-gnu";
+    let dir = target_dir().join("win64");
+    let mut cmd = Command::new(&cargo);
+    cmd.current_dir(workspace_root())
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("CARGO")
+        .env("RUSTC", &rustc)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("CARGO_TARGET_DIR", &dir)
+        .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", "x86_64-w64-mingw32-gcc")
+        .args(["build", "-Zbuild-std=std,panic_abort", "--target", triple, "--profile", PROFILE]);
+    for s in specs {
+        cmd.args(["-p", s.cdylib_package]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run {}: {e}", cargo.to_string_lossy()))?;
+    if !status.success() {
+        return Err(format!(
+            "the win64 build failed ({status}): it needs {} and {} (Debian's cargo-web, rustc-web with rust-web-src) and \
+             x86_64-w64-mingw32-gcc (gcc-mingw-w64-x86-64); scripts/build-fmu --platforms linux64,win64 installs them",
+            cargo.to_string_lossy(),
+            rustc.to_string_lossy()
+        ));
+    }
+    specs
+        .iter()
+        .map(|s| {
+            let lib = dir.join(triple).join(PROFILE).join(format!("{}.dll", s.cdylib_name));
+            if lib.is_file() { Ok(lib) } else { Err(format!("{} was not built", lib.display())) }
+        })
+        .collect()
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -256,8 +301,37 @@ pub fn documentation_html(spec: &FmuSpec) -> String {
 /// documentation's pictures drawn now and the licenses of `documentation/licenses/` (the
 /// embedded crates from `cargo metadata`), the same bytes every time: the zip is deterministic.
 pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    write_fmu_for(spec, &[(Platform::Linux64, library)], out_dir)
+}
+
+/// An FMI 2.0 platform of `binaries/`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+}
+
+impl Platform {
+    /// The folder name under `binaries/` and the library's extension.
+    pub fn folder_and_extension(self) -> (&'static str, &'static str) {
+        match self {
+            Platform::Linux64 => ("linux64", "so"),
+            Platform::Win64 => ("win64", "dll"),
+        }
+    }
+}
+
+/// [`write_fmu`] with a binary for each platform of `libraries`.
+pub fn write_fmu_for(spec: &FmuSpec, libraries: &[(Platform, &Path)], out_dir: &Path) -> Result<PathBuf, String> {
     let xml = model_description(spec)?;
-    let so = std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
+    let binaries = libraries
+        .iter()
+        .map(|(platform, path)| {
+            let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let (folder, ext) = platform.folder_and_extension();
+            Ok((format!("binaries/{folder}/{}.{ext}", spec.description.model_identifier), bytes))
+        })
+        .collect::<Result<Vec<(String, Vec<u8>)>, String>>()?;
     std::fs::create_dir_all(out_dir).map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
     let id = spec.description.model_identifier;
     let path = out_dir.join(format!("{id}.fmu"));
@@ -274,11 +348,9 @@ pub fn write_fmu(spec: &FmuSpec, library: &Path, out_dir: &Path) -> Result<PathB
         .iter()
         .map(|f| Ok((format!("documentation/{}.png", f.stem()), f.png()?)))
         .collect::<Result<Vec<(String, Vec<u8>)>, String>>()?;
-    let mut entries: Vec<(String, &[u8], u32)> = vec![
-        ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-        (format!("binaries/linux64/{id}.so"), &so, 0o755),
-        ("documentation/index.html".into(), doc.as_bytes(), 0o644),
-    ];
+    let mut entries: Vec<(String, &[u8], u32)> = vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
+    entries.extend(binaries.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice(), 0o755)));
+    entries.push(("documentation/index.html".into(), doc.as_bytes(), 0o644));
     entries.extend(pictures.iter().map(|(name, png)| (name.clone(), png.as_slice(), 0o644)));
     let resources = (spec.resources)()?;
     entries.extend(resources.iter().map(|(name, text)| (format!("resources/{name}"), text.as_bytes(), 0o644)));
