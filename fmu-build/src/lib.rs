@@ -161,6 +161,9 @@ pub fn build_win64_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> 
         .env("RUSTC_BOOTSTRAP", "1")
         .env("CARGO_TARGET_DIR", &dir)
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", "x86_64-w64-mingw32-gcc")
+        // GNU ld writes the link time into the PE header and the export directory unless told
+        // not to: without it the same sources give a different DLL (and .fmu) every build.
+        .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS", "-C link-arg=-Wl,--no-insert-timestamp")
         .args(["build", "-Zbuild-std=std,panic_abort", "--target", triple, "--profile", PROFILE]);
     for s in specs {
         cmd.args(["-p", s.cdylib_package]);

@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import struct
 import subprocess
 import zipfile
 from pathlib import Path
@@ -122,6 +123,41 @@ def test_the_dll_exports_every_fmi2_function_and_imports_system_dlls_only(name, 
     assert set(FMI2_FUNCTIONS) <= exported, sorted(set(FMI2_FUNCTIONS) - exported)
     imports = re.findall(r"DLL Name: (\S+)", dump)
     assert imports and all(system_dll(d) for d in imports), imports
+
+
+def pe_timestamps(dll: bytes) -> dict[str, int]:
+    """The link-time fields of a PE image: the COFF header's TimeDateStamp, the export
+    directory's, and whether a debug directory (which carries more) is present."""
+    pe = struct.unpack_from("<I", dll, 0x3C)[0]
+    assert dll[pe:pe + 4] == b"PE\0\0", "not a PE image"
+    coff = pe + 4
+    sections, stamp, optional_size = struct.unpack_from("<HIxxxxxxxxH", dll, coff + 2)
+    opt = coff + 20
+    assert struct.unpack_from("<H", dll, opt)[0] == 0x20B, "not PE32+"
+    directories = [struct.unpack_from("<II", dll, opt + 112 + 8 * k) for k in range(16)]
+
+    def offset(rva: int) -> int:
+        for k in range(sections):
+            size, va, _, raw = struct.unpack_from("<IIII", dll, opt + optional_size + 40 * k + 8)
+            if va <= rva < va + size:
+                return raw + rva - va
+        raise AssertionError(f"RVA {rva:#x} in no section")
+
+    export_rva = directories[0][0]
+    assert export_rva, "no export directory"
+    return {
+        "COFF header": stamp,
+        "export directory": struct.unpack_from("<I", dll, offset(export_rva) + 4)[0],
+        "debug directory present": int(directories[6][0] != 0),
+    }
+
+
+@pytest.mark.parametrize("name", sorted(FMUS))
+def test_the_dll_carries_no_link_time(name):
+    """The same sources give the same DLL (and .fmu) bytes: GNU ld writes the link time into the
+    PE header and the export directory unless linked with --no-insert-timestamp."""
+    stamps = pe_timestamps(member(name, f"binaries/win64/{name}.dll"))
+    assert stamps == {"COFF header": 0, "export directory": 0, "debug directory present": 0}, stamps
 
 
 @pytest.mark.parametrize("name, mode", [("RingTire", "default"), ("RingTire", "forced"), ("QuarterCar", "quarter-car")])
