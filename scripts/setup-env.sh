@@ -13,6 +13,11 @@
 #                    from Debian's cargo-web/rustc-web with the standard library's source
 #                    (rust-web-src) where -Zbuild-std looks for it, x86_64-w64-mingw32-gcc linking
 #                    a DLL, wine64 running; else apt (without recommends)
+#   need_debootstrap - what tests/python/test_glibc.py builds its Debian 11 root with:
+#                    `debootstrap --version` runs, gpgv (with which debootstrap checks the Release
+#                    file's signature) runs, and the keyring the test passes
+#                    (/usr/share/keyrings/debian-archive-keyring.gpg) exists; else debootstrap and
+#                    debian-archive-keyring through apt
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; elif command -v sudo >/dev/null 2>&1; then sudo "$@"; else
@@ -142,4 +147,21 @@ need_win64() {
   as_root env DEBIAN_FRONTEND=noninteractive apt-get update -q
   as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${WIN64_PACKAGES[@]}"
   win64_complete || { echo "the win64 toolchain (${WIN64_PACKAGES[*]}) still does not work after installing it" >&2; return 1; }
+}
+
+# The keyring tests/python/test_glibc.py hands to debootstrap (--keyring) to check bullseye's Release file.
+DEBIAN_KEYRING=/usr/share/keyrings/debian-archive-keyring.gpg
+
+debootstrap_complete() {
+  debootstrap --version >/dev/null 2>&1 || return 1
+  gpgv --version >/dev/null 2>&1 || return 1
+  [ -f "$DEBIAN_KEYRING" ]
+}
+
+need_debootstrap() {
+  if ! debootstrap_complete; then
+    apt_install debootstrap debian-archive-keyring gpgv
+    debootstrap_complete || { echo "debootstrap, gpgv or $DEBIAN_KEYRING still missing after installing them" >&2; return 1; }
+  fi
+  echo "== $(debootstrap --version), keyring $DEBIAN_KEYRING"
 }
