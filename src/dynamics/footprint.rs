@@ -13,7 +13,7 @@
 //! dphi/dv, non-zero on the active nodes only) reduced by the capacitance form to the active
 //! dofs, its factorisation kept for the step's next iterations while the active dofs repeat and
 //! the iterations converge fast (a chord iteration), a backtracking line search on the residual.
-//! The step is accepted when the residual stands for less than 1e-6 of the tread layer in
+//! The step is accepted when the residual stands for less than 1e-5 of the tread layer in
 //! displacement; then a = a0 + A^-1 E (phi - phi_s), from the columns of A^-1 E kept with G for a
 //! small ring, else one more solve. No factorisation of the full matrix after the first step of
 //! a step size, whatever the active set; no allocation in a step once its vectors have grown.
@@ -648,12 +648,14 @@ impl FootprintRing {
         let road_now = self.road();
         let road: &RoadCurve = &road_now;
         let fp = self.state.footprint();
-        // Converged when the displacement the residual stands for, beta dt^2 rho, is below 1e-6 of
-        // the tread layer (5 nm for e = 10 mm; the contact force it stands for, kc times that, is
-        // 1e-6 of the load case's): measured on a 10 mm cleat at 20 km/h (N = 128), the hub forces
-        // differ from those of a 100 times tighter tolerance by 4.5e-6 (Fx) and 2.7e-7 (Fz) of
-        // their peaks, and grow in proportion to a looser one (4.5e-5 and 5.7e-6 at 10 times).
-        let tol = 1e-6 * g_geom.offset;
+        // Converged when the displacement the residual stands for, beta dt^2 rho, is below 1e-5 of
+        // the tread layer (50 nm for e = 5 mm): a thousandth of the time step's own error. Measured
+        // on a 10 x 20 mm cleat at 20 km/h (N = 128, h = 1e-4 s, 0.3 m of road), the hub forces
+        // differ from those of a 1000 times tighter tolerance by 4.5e-5 (Fx) and 5.7e-6 (Fz) of
+        // their peaks (in proportion to the tolerance: 4.5e-6 and 2.7e-7 at 1e-6), while those of
+        // h = 1e-4 s differ from h = 2.5e-5 s's by 6.6e-2 and 4.8e-3. (1e-6 took 2.93 residuals
+        // per step, 1e-5 2.48: half of the steps converge after one Newton iteration.)
+        let tol = 1e-5 * g_geom.offset;
         let g = &data.g;
         // The candidate elements' clearances at the first iterate: later iterates skip the
         // elements the displacement since then cannot bring into contact.
