@@ -2,7 +2,7 @@
 0.2 m long (1 - cos) bump, under a quarter car.
 
 RingTire.fmu (road mode) and QuarterCar.fmu are co-simulated with the fmpy master of
-python/ringtire_cosim.py (Jacobi by default); the script prints the peaks next to those of the
+python/ringtire/cosim.py (Jacobi by default); the script prints the peaks next to those of the
 monolithic reference (`ringtire coupled`, the same system integrated as one), the body and
 wheel-hop modes estimated from the free response after the bump next to the eigenvalues, and
 writes the time histories to target/cosim/bump.csv.
@@ -14,7 +14,7 @@ Run with ./scripts/cosim (which builds the FMUs, the CLI and the Python environm
 import argparse
 import sys
 
-import cosim_example as ex  # the examples' common part; puts python/ on the module path
+import cosim_example as ex  # the examples' common part
 
 rc = ex.rc
 

@@ -1,8 +1,9 @@
 """The common part of the co-simulation examples (cosim_bump.py, cosim_random_road.py): the
-options, the run of a scenario with the fmpy master of python/ringtire_cosim.py next to the
+options, the run of a scenario with the fmpy master of python/ringtire/cosim.py next to the
 monolithic reference, the report of the peaks and the CSV of the time histories.
 
-Not a script: the examples import it (it puts python/ on the module path for them).
+Not a script: the examples import it. They run in .venv, where the package ringtire
+(python/ringtire) is installed by scripts/setup-env.sh.
 """
 
 import argparse
@@ -10,10 +11,9 @@ import sys
 from pathlib import Path
 from typing import Callable, Optional, Tuple
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
+from ringtire import cosim as rc
 
-import ringtire_cosim as rc  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 #: The rotation speed of the tyre in the examples, rad/s.
 OMEGA = 100.0

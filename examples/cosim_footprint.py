@@ -1,6 +1,6 @@
 """RingTire (the footprint contact, contact = 3) under QuarterCar over the sample roads shipped
 in RingTire.fmu's resources/: the cleat road (10 x 20 mm cleats at 2 m and 7 m) or the ISO 8608
-class B road, co-simulated by the fmpy master of python/ringtire_cosim.py (Jacobi), the tyre
+class B road, co-simulated by the fmpy master of python/ringtire/cosim.py (Jacobi), the tyre
 reading the road file itself; then the same with the road fed by the master (road = 8): the
 master reads the OpenCRG file with pyopencrg (an independent reader) and answers the tyre's one
 height query per step at roadQueryX ahead. Prints the peaks of hubFz and bodyAcc of both, at two
@@ -19,10 +19,9 @@ import numpy as np
 import pyopencrg
 from fmpy import extract
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
+from ringtire import cosim as rc
 
-import ringtire_cosim as rc  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 R = 0.285  # m
 

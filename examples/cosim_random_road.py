@@ -2,7 +2,7 @@
 class B random road (fixed seed, faded in over the first 2 m), under a quarter car.
 
 RingTire.fmu (road mode) and QuarterCar.fmu are co-simulated with the fmpy master of
-python/ringtire_cosim.py (Jacobi by default); the road samples come from `ringtire road`, the
+python/ringtire/cosim.py (Jacobi by default); the road samples come from `ringtire road`, the
 same realisation as the monolithic reference (`ringtire coupled --road random`). The script
 prints the peaks and RMS values next to the monolithic ones and writes the time histories to
 target/cosim/random_road.csv.
@@ -16,7 +16,7 @@ import sys
 
 import numpy as np
 
-import cosim_example as ex  # the examples' common part; puts python/ on the module path
+import cosim_example as ex  # the examples' common part
 
 rc = ex.rc
 

@@ -6,7 +6,8 @@
 #   need_valgrind  - `valgrind` (memcheck) runs a program, and the C compiler the memory test
 #                    uses ($CC or cc) compiles that test's driver with its flags; else apt
 #   need_venv      - .venv whose python imports every package of tests/python/requirements.txt
-#                    at the pinned version (python3-venv through apt if venv creation fails)
+#                    at the pinned version (python3-venv through apt if venv creation fails), and
+#                    the package ringtire from this checkout's python/ringtire (pip install -e)
 #   need_zig       - .venv's cargo-zigbuild and zig (scripts/build-requirements.txt) at the pinned
 #                    versions, each run: the very programs scripts/build-fmu links with
 #   need_win64     - what the win64 build and its Wine tests use: /usr/bin/cargo and /usr/bin/rustc
@@ -77,11 +78,21 @@ for line in open(sys.argv[1]):
         name, pinned = line.split("==")
         if version(name) != pinned:
             sys.exit(1)
-import fmpy, numpy, pytest, libcosimpy, pyopencrg  # noqa: E401,F401  the modules the tests import
+import fmpy, numpy, pytest, libcosimpy, pyopencrg, scipy.stats.qmc  # noqa: E401,F401  the modules the tests import
 EOF
 }
 
-need_venv() {
+# True when .venv imports the package ringtire from this checkout's python/ringtire (the editable
+# install: the very files, not a copy) with its modules.
+package_complete() {
+  [ -x .venv/bin/python ] && .venv/bin/python - "$PWD/python/ringtire/__init__.py" <<'EOF' >/dev/null 2>&1
+import os, sys
+import ringtire, ringtire.cosim, ringtire.metrics, ringtire.sweep  # noqa: E401,F401
+sys.exit(0 if os.path.samefile(ringtire.__file__, sys.argv[1]) else 1)
+EOF
+}
+
+need_pinned_venv() {
   local req=tests/python/requirements.txt
   if venv_complete "$req"; then return 0; fi
   if [ ! -x .venv/bin/python ] || ! .venv/bin/python -m pip --version >/dev/null 2>&1; then
@@ -97,6 +108,17 @@ need_venv() {
   echo "== installing the pinned Python packages of $req into .venv"
   .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off -r "$req"
   venv_complete "$req" || { echo ".venv still lacks a package of $req" >&2; return 1; }
+}
+
+# need_pinned_venv, then python/ringtire installed editable (its dependencies are the pins above;
+# the build backend, flit_core pinned in python/pyproject.toml, is fetched into pip's isolated
+# build environment).
+need_venv() {
+  need_pinned_venv || return 1
+  if package_complete; then return 0; fi
+  echo "== installing python/ringtire into .venv (editable)"
+  .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off --no-deps -e python
+  package_complete || { echo ".venv does not import ringtire from $PWD/python/ringtire after installing it" >&2; return 1; }
 }
 
 # True when .venv's cargo-zigbuild and ziglang's zig run at the versions build-requirements.txt pins.

@@ -1,6 +1,6 @@
 """Co-simulation of RingTire.fmu with QuarterCar.fmu (a quarter car on the rolling tyre).
 
-Two masters of ``python/ringtire_cosim.py`` -- fmpy ``FMU2Slave`` instances stepped in Python
+Two masters of ``python/ringtire/cosim.py`` -- fmpy ``FMU2Slave`` instances stepped in Python
 (Jacobi and Gauss-Seidel, values only or with input derivatives) and libcosim (``libcosimpy``,
 its fixed-step Jacobi algorithm) -- are checked against each other and against the monolithic
 reference ``ringtire coupled`` (the same ring and quarter car integrated as one system with the
@@ -22,7 +22,6 @@ the monolithic reference ~12 us).
 from __future__ import annotations
 
 import re
-import sys
 from pathlib import Path
 from typing import List, Tuple
 
@@ -32,9 +31,8 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
 
-import ringtire_cosim as rc  # noqa: E402
+from ringtire import cosim as rc  # noqa: E402
 
 H = 1e-4  # s: the FMUs' default maxStep, one internal step per communication step
 LOAD = 2452.5  # N: (ms + mu) g of the default quarter car = RingTire's default load

@@ -322,10 +322,7 @@ def test_the_footprint_under_a_quarter_car_stays_still_at_rest(master):
     wheel centre by the fmpy master (Jacobi and Gauss-Seidel) and by libcosim, 1 s at h = 1e-4
     s: |hubZ| and |bodyZ| below 1e-9 m (the issue's bound); the stationary state balances the
     load to round-off, so the measured motion is far below it."""
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
-    import ringtire_cosim as rc
+    from ringtire import cosim as rc
 
     sc = rc.Scenario(road=rc.Road("flat"), duration=1.0, tyre={"contact": 3})
     road = np.zeros(sc.steps(1e-4) + 1)
@@ -382,10 +379,7 @@ def test_cosimulation_over_the_shipped_roads_agrees_with_the_monolithic_referenc
     at the same step): the peak hubFz and the peak |bodyAcc| within 1 % (the issue's bound;
     measured on the cleat road 2.0e-5 and 6.2e-6 at h = 1e-4 s, 2.5e-6 and 1.2e-6 at 5e-5 s:
     printed with -s)."""
-    import sys
-
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python"))
-    import ringtire_cosim as rc
+    from ringtire import cosim as rc
 
     road_file = str(Path(unzip_dir) / "resources" / road_name)
     tyre = {"contact": 3, "Omega": 40 / 3.6 / R, "road": 7, "roadFile": road_file}

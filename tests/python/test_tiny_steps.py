@@ -15,7 +15,6 @@ without the tiny step (the same input change made before the next regular step i
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 from typing import Dict, List, Optional
 
@@ -23,9 +22,8 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
 
-import ringtire_cosim as rc  # noqa: E402
+from ringtire import cosim as rc  # noqa: E402
 
 H = 1e-4  # s: the default maxStep, one internal step per regular communication step
 TINY = [1e-12, 5.7e-15, 1e-16, 5e-324]

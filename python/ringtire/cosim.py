@@ -59,7 +59,7 @@ from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 RINGTIRE_FMU = ROOT / "target" / "fmu" / "RingTire.fmu"
 QUARTERCAR_FMU = ROOT / "target" / "fmu" / "QuarterCar.fmu"
 CLI = ROOT / "target" / "release" / "ringtire"
