@@ -78,18 +78,19 @@ for line in open(sys.argv[1]):
         name, pinned = line.split("==")
         if version(name) != pinned:
             sys.exit(1)
-import fmpy, numpy, pytest, libcosimpy, pyopencrg, scipy.stats.qmc  # noqa: E401,F401  the modules the tests import
+import fmpy, numpy, pytest, libcosimpy, pyopencrg, scipy.stats.qmc, dask, distributed, pyarrow.parquet  # noqa: E401,F401  the modules the tests import
 EOF
 }
 
 # True when .venv imports the package ringtire from this checkout's python/ringtire (the editable
-# install: the very files, not a copy) with its modules.
+# install: the very files, not a copy) with its modules, and has its command ringtire-sweep.
 package_complete() {
   [ -x .venv/bin/python ] && .venv/bin/python - "$PWD/python/ringtire/__init__.py" <<'EOF' >/dev/null 2>&1
 import os, sys
 import ringtire, ringtire.cosim, ringtire.metrics, ringtire.sweep  # noqa: E401,F401
 sys.exit(0 if os.path.samefile(ringtire.__file__, sys.argv[1]) else 1)
 EOF
+  [ -x .venv/bin/ringtire-sweep ]
 }
 
 need_pinned_venv() {

@@ -176,3 +176,13 @@ def test_a_missing_fmu_or_bad_toml_is_refused_before_anything_runs(tmp_path):
         load(path)
     with pytest.raises(SpecError, match="cannot read the sweep spec"):
         load(tmp_path / "absent.toml")
+
+
+def test_the_example_spec_reads_as_its_comment_says():
+    path = Path(__file__).resolve().parents[2] / "examples" / "sweep_speed_mass_road.toml"
+    s = load(path)
+    runs = s.runs()
+    assert len(runs) == 4 * 5 * 3 * 5 and (s.tyre_fmu, s.car_fmu) == (FMU_PATH, CAR_FMU)
+    r = runs[-1]
+    assert r.scenario.road == cosim.Road(kind="random", fade=2.0, road_class="C", seed=5)
+    assert r.scenario.load == pytest.approx((550.0 + 40.0) * 9.81)  # the car's static wheel force

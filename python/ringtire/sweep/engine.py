@@ -1,0 +1,189 @@
+"""Runs a sweep spec's runs on Dask and keeps what finishes.
+
+The runs go to the workers in chunks (tasks of several runs, so that the scheduler's overhead per
+run stays small); each worker process loads (extracts) an FMU once and keeps it
+(:func:`ringtire.cosim.load_fmu`). The client writes every chunk that completes as one Parquet
+file ``part-<first run>.parquet`` in the output folder (written to a temporary name, then
+renamed), so an interrupted sweep keeps what it finished and ``resume=True`` runs only the runs
+no part holds. A worker that dies takes its chunk with it; the scheduler gives the chunk to
+another worker, and the client, which writes each chunk once when its result arrives, writes no
+row twice. A run that fails (an FMU error, a load the tyre cannot carry) is a row with status
+``error`` and the message; it never stops the sweep.
+
+Not built yet: stopping a run that exceeds a time budget (status ``timeout``), reusing FMU
+instances (``fmi2Reset``) and stationary states (serialised FMU states) between the runs of a
+worker, per-run time series, and ``ringtire-sweep plot``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import socket
+import sys
+import time
+from pathlib import Path
+from typing import Callable, Dict, Iterable, List, Optional, Sequence
+
+from .. import cosim, metrics
+from .spec import OUTPUT_METRICS, Run, Spec
+
+#: Columns every row has besides its factors and metrics.
+STATUS_COLUMNS = ("run", "status", "message", "wall_s", "worker")
+
+
+def metric_columns(spec: Spec) -> List[str]:
+    """The metric columns of a spec's table, in a fixed order."""
+    cols = [f"{m}.{out}" for m in OUTPUT_METRICS for out in spec.metrics.get(m, ())]
+    return cols + [m for m in ("wheel_load_coefficient", "lift_off_time") if spec.metrics.get(m)]
+
+
+def run_one(spec: Spec, run: Run) -> Dict[str, object]:
+    """Runs one co-simulation and returns its row: the run's index, its factors, its metrics
+    (NaN if it failed), status, message, wall time (s) and worker (host:pid)."""
+    start = time.perf_counter()
+    row: Dict[str, object] = {"run": run.index, **{f"factor.{k}": v for k, v in run.factors.items()}}
+    values = {c: math.nan for c in metric_columns(spec)}
+    status, message = "ok", ""
+    try:
+        if spec.car_fmu is None:
+            raise ValueError("the engine co-simulates RingTire with QuarterCar: name [fmus] car")
+        h = cosim.run_fmpy(run.scenario, spec.step, scheme=spec.master, ringtire_fmu=spec.tyre_fmu,
+                           quartercar_fmu=spec.car_fmu)
+        values.update(_metrics(spec, run, h))
+    except Exception as exc:  # one failing run never stops the sweep
+        status, message = "error", f"{type(exc).__name__}: {exc}"
+    row.update(values)
+    row.update(status=status, message=message, wall_s=time.perf_counter() - start,
+               worker=f"{socket.gethostname()}:{os.getpid()}")
+    return row
+
+
+def _metrics(spec: Spec, run: Run, h: cosim.History) -> Dict[str, float]:
+    out: Dict[str, float] = {}
+    for out_name in spec.metrics.get("peak", ()):
+        out[f"peak.{out_name}"] = metrics.peak(getattr(h, out_name))
+    for out_name in spec.metrics.get("rms", ()):
+        out[f"rms.{out_name}"] = metrics.rms(getattr(h, out_name))
+    for out_name in spec.metrics.get("wk_rms", ()):
+        out[f"wk_rms.{out_name}"] = metrics.wk_weighted_rms(h.time, getattr(h, out_name))
+    if spec.metrics.get("wheel_load_coefficient"):
+        out["wheel_load_coefficient"] = metrics.wheel_load_coefficient(h.hubFz, run.scenario.load)
+    if spec.metrics.get("lift_off_time"):
+        out["lift_off_time"] = metrics.lift_off_time(h.time, h.contactForce)
+    return out
+
+
+def run_chunk(spec: Spec, indices: Sequence[int]) -> List[Dict[str, object]]:
+    """The rows of the runs `indices` (a task of the sweep, on a worker)."""
+    runs = spec.runs()
+    return [run_one(spec, runs[i]) for i in indices]
+
+
+# ------------------------------------------------------------------------------------------------
+# Results
+
+
+def part_path(out: Path, first: int) -> Path:
+    return Path(out) / f"part-{first:06d}.parquet"
+
+
+def write_part(out: Path, rows: List[Dict[str, object]]) -> Path:
+    """Writes a completed chunk's rows as one Parquet file (temporary name, then rename)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    path = part_path(out, min(int(r["run"]) for r in rows))
+    tmp = path.with_suffix(".tmp")
+    pq.write_table(pa.Table.from_pylist(rows), tmp)
+    os.replace(tmp, path)
+    return path
+
+
+def read_results(out: Path):
+    """The sweep's table so far (pyarrow), one row per run, sorted by run; a run two parts hold
+    (not written by this engine) counts once."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    parts = sorted(Path(out).glob("part-*.parquet"))
+    if not parts:
+        return None
+    table = pa.concat_tables([pq.read_table(p) for p in parts], promote_options="default")
+    runs = table.column("run").to_pylist()
+    first = {}
+    for k, r in enumerate(runs):
+        first.setdefault(r, k)
+    order = sorted(first.values(), key=lambda k: runs[k])
+    return table.take(order)
+
+
+def done_runs(out: Path) -> set:
+    table = read_results(out)
+    return set() if table is None else set(table.column("run").to_pylist())
+
+
+# ------------------------------------------------------------------------------------------------
+# The sweep
+
+
+def chunks_of(indices: Sequence[int], size: int) -> List[List[int]]:
+    return [list(indices[k:k + size]) for k in range(0, len(indices), size)]
+
+
+def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool = False, chunk: int = 0,
+          workers: int = 0, report: Optional[Callable[[str], None]] = None) -> Dict[str, object]:
+    """Runs the spec's runs (those no part in `out` holds, with `resume`) on the Dask scheduler at
+    `scheduler`, or on a LocalCluster of `workers` processes (default: the machine's cores), one
+    thread each. Returns a summary: runs planned, run now, failed, wall time."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs = spec.runs()
+    done = done_runs(out)
+    if done and not resume:
+        raise FileExistsError(f"{out} already holds results of {len(done)} runs: resume them (--resume) or "
+                              f"choose another folder")
+    todo = [r.index for r in runs if r.index not in done]
+    say = report or (lambda line: print(line, file=sys.stderr, flush=True))
+    start = time.perf_counter()
+    cluster = None
+    if scheduler:
+        client = Client(scheduler, timeout="30s")
+    else:
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")
+        client = Client(cluster)
+    ran = failed = 0
+    try:
+        nworkers = max(1, len(client.scheduler_info()["workers"]))
+        size = chunk or max(1, min(16, math.ceil(len(todo) / (4 * nworkers))))
+        futures = [client.submit(run_chunk, spec, c, key=f"ringtire-sweep-{spec.path.stem}-{c[0]}-{c[-1]}-{time.time_ns()}")
+                   for c in chunks_of(todo, size)]
+        for future in as_completed(futures):
+            rows = future.result()
+            write_part(out, rows)
+            future.release()  # written: the scheduler may forget it (a lost worker's result is not recomputed)
+            ran += len(rows)
+            failed += sum(1 for r in rows if r["status"] != "ok")
+            elapsed = time.perf_counter() - start
+            rate = ran / elapsed if elapsed > 0 else 0.0
+            left = (len(todo) - ran) / rate if rate > 0 else math.inf
+            say(f"runs {len(done) + ran}/{len(runs)}, failed {failed}, {rate * 60:.1f} runs/min, "
+                f"{left:.0f} s left")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    wall = time.perf_counter() - start
+    summary = {"planned": len(runs), "ran": ran, "failed": failed, "already_done": len(done), "wall_s": wall}
+    say(f"sweep {spec.path.name}: {ran} runs in {wall:.1f} s ({failed} failed; {len(done)} done before), "
+        f"results in {out}")
+    return summary
+
+
+def table_values(table, columns: Optional[Iterable[str]] = None) -> Dict[str, list]:
+    """The table's columns as lists (for comparisons), without wall time and worker."""
+    names = [c for c in (columns or table.column_names) if c not in ("wall_s", "worker")]
+    return {c: table.column(c).to_pylist() for c in names}
