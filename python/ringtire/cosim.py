@@ -97,6 +97,10 @@ class CosimError(RuntimeError):
     """A co-simulation failed (an FMU call returned an error, or libcosim failed a step)."""
 
 
+class RunTimeout(CosimError):
+    """A co-simulation passed its wall-clock deadline and was stopped between two steps."""
+
+
 def require_fmu(path: Path) -> Path:
     path = Path(path)
     if not path.is_file():
@@ -567,6 +571,7 @@ def run_fmpy(
     feedthrough: bool = True,
     ringtire_fmu: Path = RINGTIRE_FMU,
     quartercar_fmu: Path = QUARTERCAR_FMU,
+    deadline: Optional[float] = None,
 ) -> History:
     """Co-simulates the tyre and the quarter car with fmpy ``FMU2Slave`` instances.
 
@@ -599,6 +604,9 @@ def run_fmpy(
     the tyre's step, before the new hubZ and road are set, as libcosim's fixed-step algorithm
     does (:func:`run_libcosim`; with ``jacobi`` the two agree to round-off): the car then
     receives the tyre force computed with the wheel position of the previous point.
+
+    ``deadline`` (a ``time.monotonic()`` value): past it, the run stops between two steps (checked
+    every 100 steps) with :class:`RunTimeout`.
     """
     if scheme not in ("jacobi", "gauss-seidel"):
         raise ValueError(f"unknown scheme {scheme!r} (jacobi or gauss-seidel)")
@@ -623,6 +631,8 @@ def run_fmpy(
             zu, zs, acc = cs.getReal(c_out)
             fz, cf = ts.getReal(t_out)
             for k in range(n + 1):
+                if deadline is not None and k % 100 == 0 and time.monotonic() > deadline:
+                    raise RunTimeout(f"stopped at t = {k * step:g} s of {n * step:g} s: past its time budget")
                 t = out[k, 0]
                 ts.setReal([t_road, t_hub], [road[k], zu])
                 if derivatives:
@@ -659,6 +669,8 @@ def run_fmpy(
                     zu = zu_next
                 if not feedthrough:
                     fz, cf = ts.getReal(t_out)
+        except RunTimeout:
+            raise
         except Exception as exc:
             msgs = "\n".join(tyre.messages[-5:] + car.messages[-5:])
             raise CosimError(f"fmpy co-simulation failed in step {k} (t = {k * step:g} s): {exc}"

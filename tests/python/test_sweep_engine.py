@@ -180,3 +180,27 @@ def test_a_run_the_fmu_refuses_is_an_error_row_and_the_others_run(tmp_path):
         else:
             assert row["status"] == "ok" and row["message"] == "", row
             assert row["peak.hubFz"] > 2452.5 and row["wheel_load_coefficient"] > 0.0  # the bump loads the tyre
+
+
+def test_a_run_past_its_time_budget_is_stopped_between_steps_as_a_timeout_row(tmp_path):
+    path = tmp_path / "budget.toml"
+    path.write_text(f"""
+[fmus]
+tyre = "{FMU_PATH}"
+car = "{CAR_FMU}"
+[scenario]
+duration = 5.0
+time_budget = 0.2
+[factors]
+"tyre.Omega" = [80.0, 100.0]
+[metrics]
+peak = ["hubFz"]
+""")
+    out = tmp_path / "results"
+    summary = engine.sweep(load(path), out, workers=1, report=lambda line: None)
+    rows = engine.read_results(out).to_pylist()
+    assert summary["failed"] == 2 and [r["status"] for r in rows] == ["timeout", "timeout"], rows
+    for r in rows:
+        stopped = float(r["message"].split("stopped at t = ")[1].split(" s")[0])
+        assert 0.0 <= stopped < 5.0 and "past its time budget" in r["message"], r["message"]
+        assert r["peak.hubFz"] != r["peak.hubFz"]  # NaN: no metric of a run that did not finish

@@ -8,11 +8,11 @@ renamed), so an interrupted sweep keeps what it finished and ``resume=True`` run
 no part holds. A worker that dies takes its chunk with it; the scheduler gives the chunk to
 another worker, and the client, which writes each chunk once when its result arrives, writes no
 row twice. A run that fails (an FMU error, a load the tyre cannot carry) is a row with status
-``error`` and the message; it never stops the sweep.
+``error`` and the message, and a run past the spec's ``time_budget`` is stopped between two
+steps with status ``timeout``; neither stops the sweep.
 
-Not built yet: stopping a run that exceeds a time budget (status ``timeout``), reusing FMU
-instances (``fmi2Reset``) and stationary states (serialised FMU states) between the runs of a
-worker, per-run time series, and ``ringtire-sweep plot``.
+Not built yet: reusing FMU instances (``fmi2Reset``) and stationary states (serialised FMU
+states) between the runs of a worker, per-run time series, and ``ringtire-sweep plot``.
 """
 
 from __future__ import annotations
@@ -48,9 +48,12 @@ def run_one(spec: Spec, run: Run) -> Dict[str, object]:
     try:
         if spec.car_fmu is None:
             raise ValueError("the engine co-simulates RingTire with QuarterCar: name [fmus] car")
+        deadline = time.monotonic() + spec.time_budget if math.isfinite(spec.time_budget) else None
         h = cosim.run_fmpy(run.scenario, spec.step, scheme=spec.master, ringtire_fmu=spec.tyre_fmu,
-                           quartercar_fmu=spec.car_fmu)
+                           quartercar_fmu=spec.car_fmu, deadline=deadline)
         values.update(_metrics(spec, run, h))
+    except cosim.RunTimeout as exc:
+        status, message = "timeout", str(exc)
     except Exception as exc:  # one failing run never stops the sweep
         status, message = "error", f"{type(exc).__name__}: {exc}"
     row.update(values)

@@ -11,6 +11,7 @@ design-of-experiments study, read and checked before anything runs.
     duration = 0.5               # s
     step = 1e-4                  # s, the communication step
     master = "jacobi"            # or "gauss-seidel"
+    time_budget = 60.0           # s of wall clock per run (optional): then stopped, status timeout
 
     [road]                       # the fields of ringtire.cosim.Road
     kind = "bump"
@@ -98,6 +99,8 @@ class Spec:
     samples: int
     seed: int
     metrics: Mapping[str, Any]
+    #: Wall-clock seconds a run may take before it is stopped (status timeout); inf: no limit.
+    time_budget: float = math.inf
 
     def runs(self) -> List[Run]:
         """The runs of the design, in a fixed order (the same spec gives the same runs)."""
@@ -190,7 +193,7 @@ def load(path: Path) -> Spec:
         models["car"] = _model(src, car_fmu, "car")
 
     sc = doc.get("scenario", {})
-    allowed = {"duration", "step", "master"}
+    allowed = {"duration", "step", "master", "time_budget"}
     for key in sc:
         if key not in allowed:
             raise src.error(f"unknown scenario setting {key!r} (allowed: {', '.join(sorted(allowed))})", "scenario", key)
@@ -198,6 +201,7 @@ def load(path: Path) -> Spec:
     step = _positive(src, sc, "step", 1e-4)
     if step > duration:
         raise src.error(f"step = {step} s is longer than duration = {duration} s", "scenario", "step")
+    time_budget = _positive(src, sc, "time_budget", math.inf) if "time_budget" in sc else math.inf
     master = sc.get("master", "jacobi")
     if master not in MASTERS:
         raise src.error(f"master = {master!r} is unknown (allowed: {', '.join(MASTERS)})", "scenario", "master")
@@ -213,7 +217,7 @@ def load(path: Path) -> Spec:
     metrics = _metrics(src, doc.get("metrics", {}), car_fmu is not None)
     base = cosim.Scenario(road=cosim.Road(**road), duration=duration, tyre=dict(doc.get("tyre", {})),
                           car=dict(doc.get("car", {})))
-    return Spec(path, tyre_fmu, car_fmu, base, step, master, design, factors, samples, seed, metrics)
+    return Spec(path, tyre_fmu, car_fmu, base, step, master, design, factors, samples, seed, metrics, time_budget)
 
 
 def _fmu_path(src: _Source, fmus: Mapping[str, Any], key: str, default: Optional[Path]) -> Optional[Path]:
