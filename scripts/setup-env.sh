@@ -78,7 +78,7 @@ for line in open(sys.argv[1]):
         name, pinned = line.split("==")
         if version(name) != pinned:
             sys.exit(1)
-import fmpy, numpy, pytest, libcosimpy, pyopencrg, scipy.stats.qmc, dask, distributed, pyarrow.parquet  # noqa: E401,F401  the modules the tests import
+import fmpy, numpy, pytest, libcosimpy, pyopencrg, scipy.stats.qmc, dask, distributed, pyarrow.parquet, matplotlib  # noqa: E401,F401  the modules the tests import
 EOF
 }
 

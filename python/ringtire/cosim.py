@@ -505,8 +505,9 @@ class _Slave:
     def initialize(self, params: Mapping[str, float]) -> None:
         self.model.check_parameters(params)
         try:
-            self.slave.instantiate(callbacks=self._callbacks)
-            self._instantiated = True
+            if not self._instantiated:  # (else reset by a SlavePool: back to Instantiated)
+                self.slave.instantiate(callbacks=self._callbacks)
+                self._instantiated = True
             self.slave.setupExperiment(startTime=0.0)
             for name, value in params.items():
                 vr, kind = [self.model.vr[name]], self.model.types[name]
@@ -543,6 +544,68 @@ class _Slave:
             self.slave.freeInstance()
 
 
+class SlavePool:
+    """FMU instances kept between the runs of one process (a sweep worker's): one per FMU and
+    role, and the FMU state right after initialisation per parameter set, so that a run with
+    parameters seen before restores that state (fmi2SetFMUstate: the tyre's stationary state
+    without Newton) instead of initialising, and other runs reset the instance (fmi2Reset) and
+    initialise it. At most `states` saved states are kept (the oldest is freed first)."""
+
+    def __init__(self, states: int = 32) -> None:
+        self.slaves: Dict[Tuple[Path, str], _Slave] = {}
+        self.saved: Dict[Tuple[Path, str, tuple], object] = {}
+        self.limit = states
+        self.restored = 0
+        #: Per role (instance name): whether its last start restored a saved state.
+        self.last: Dict[str, bool] = {}
+
+    def slave(self, model: FmuModel, name: str) -> _Slave:
+        key = (model.path, name)
+        s = self.slaves.get(key)
+        if s is None or s.model is not model:
+            if s is not None:
+                self._drop(key)
+            s = self.slaves[key] = _Slave(model, name)
+        return s
+
+    def _drop(self, key: Tuple[Path, str]) -> None:
+        s = self.slaves.pop(key)
+        for k in [k for k in self.saved if k[:2] == key]:
+            del self.saved[k]
+        s.close()
+
+    def start(self, s: _Slave, params: Mapping[str, float]) -> bool:
+        """Brings `s` to the state after initialisation with `params`; True if restored."""
+        key = (s.model.path, s.name, tuple(sorted((k, repr(v)) for k, v in params.items())))
+        s.messages.clear()
+        saved = self.saved.get(key)
+        self.last[s.name] = saved is not None
+        if saved is not None:
+            try:
+                s.slave.setFMUstate(saved)
+                self.restored += 1
+                return True
+            except Exception as exc:
+                raise s.error(exc, "restoring the state after initialisation") from exc
+        if s._instantiated:
+            try:
+                s.slave.reset()
+            except Exception as exc:
+                raise s.error(exc, "fmi2Reset") from exc
+        s.initialize(params)
+        if s.model.model_description.coSimulation.canGetAndSetFMUstate:
+            if len(self.saved) >= self.limit:
+                old = next(iter(self.saved))
+                state = self.saved.pop(old)
+                self.slaves[old[:2]].slave.freeFMUstate(state)
+            self.saved[key] = s.slave.getFMUstate()
+        return False
+
+    def close(self) -> None:
+        for key in list(self.slaves):
+            self._drop(key)
+
+
 # ------------------------------------------------------------------------------------------------
 # The fmpy master
 
@@ -572,6 +635,7 @@ def run_fmpy(
     ringtire_fmu: Path = RINGTIRE_FMU,
     quartercar_fmu: Path = QUARTERCAR_FMU,
     deadline: Optional[float] = None,
+    pool: Optional[SlavePool] = None,
 ) -> History:
     """Co-simulates the tyre and the quarter car with fmpy ``FMU2Slave`` instances.
 
@@ -606,20 +670,28 @@ def run_fmpy(
     receives the tyre force computed with the wheel position of the previous point.
 
     ``deadline`` (a ``time.monotonic()`` value): past it, the run stops between two steps (checked
-    every 100 steps) with :class:`RunTimeout`.
+    every 100 steps) with :class:`RunTimeout`. With ``pool`` the instances come from it and stay
+    there (:class:`SlavePool`: restored or reset and initialised), else they are created and
+    freed here.
     """
     if scheme not in ("jacobi", "gauss-seidel"):
         raise ValueError(f"unknown scheme {scheme!r} (jacobi or gauss-seidel)")
     n = scenario.steps(step)
     road = _road_for(scenario, step, road)
-    tyre = _Slave(load_fmu(ringtire_fmu), "tyre")
-    car = _Slave(load_fmu(quartercar_fmu), "car")
+    if pool is None:
+        tyre, car = _Slave(load_fmu(ringtire_fmu), "tyre"), _Slave(load_fmu(quartercar_fmu), "car")
+    else:
+        tyre, car = pool.slave(load_fmu(ringtire_fmu), "tyre"), pool.slave(load_fmu(quartercar_fmu), "car")
     out = np.empty((n + 1, len(COLUMNS)))
     out[:, 0] = step * np.arange(n + 1)
     out[:, 1] = road
     try:
-        tyre.initialize(scenario.tyre_parameters())
-        car.initialize(scenario.car_parameters())
+        if pool is None:
+            tyre.initialize(scenario.tyre_parameters())
+            car.initialize(scenario.car_parameters())
+        else:
+            pool.start(tyre, scenario.tyre_parameters())
+            pool.start(car, scenario.car_parameters())
         t_out = tyre.vrs(["hubFz", "contactForce"])
         c_out = car.vrs(["hubZ", "bodyZ", "bodyAcc"])
         (t_road, t_hub), (c_fz,) = tyre.vrs(["roadZ", "hubZ"]), car.vrs(["hubFz"])
@@ -676,8 +748,9 @@ def run_fmpy(
             raise CosimError(f"fmpy co-simulation failed in step {k} (t = {k * step:g} s): {exc}"
                              + (f"\nFMU log:\n{msgs}" if msgs else "")) from exc
     finally:
-        tyre.close()
-        car.close()
+        if pool is None:
+            tyre.close()
+            car.close()
     label = (f"fmpy {scheme}{' derivatives' if derivatives else ''}"
              f"{'' if feedthrough else ' without feedthrough'} h={step:g}")
     return History.from_array(out, label=label)

@@ -204,3 +204,66 @@ peak = ["hubFz"]
         stopped = float(r["message"].split("stopped at t = ")[1].split(" s")[0])
         assert 0.0 <= stopped < 5.0 and "past its time budget" in r["message"], r["message"]
         assert r["peak.hubFz"] != r["peak.hubFz"]  # NaN: no metric of a run that did not finish
+
+
+def test_the_time_series_dataset_holds_each_run_and_agrees_with_its_metrics(tmp_path):
+    import numpy as np
+    import pyarrow.dataset as ds
+
+    path = tmp_path / "series.toml"
+    path.write_text(f"""
+[fmus]
+tyre = "{FMU_PATH}"
+car = "{CAR_FMU}"
+[scenario]
+duration = 0.05
+[road]
+bump_start = 0.5
+[factors]
+"road.bump_height" = [0.005, 0.01, 0.02]
+[metrics]
+peak = ["hubFz"]
+rms = ["bodyAcc"]
+""")
+    out = tmp_path / "results"
+    engine.sweep(load(path), out, workers=1, chunk=2, report=lambda line: None, series=True)
+    rows = engine.read_results(out).to_pylist()
+    series = ds.dataset(out / "series", format="parquet").to_table().to_pydict()
+    run = np.array(series["run"])
+    assert sorted(set(run.tolist())) == [0, 1, 2]
+    for r in rows:
+        mine = run == r["run"]
+        t, fz, acc = (np.array(series[c])[mine] for c in ("time", "hubFz", "bodyAcc"))
+        assert np.array_equal(t, 1e-4 * np.arange(501))  # k h, 0.05 s at 1e-4 s
+        assert np.max(np.abs(fz)) == r["peak.hubFz"] and np.sqrt(np.mean(acc ** 2)) == r["rms.bodyAcc"]
+
+
+def test_reused_instances_and_restored_stationary_states_give_the_same_table(tmp_path):
+    """One worker, one chunk of 2 tyre loads x 4 bump heights: the runs after the first of each
+    load restore its state after initialisation (6 of 8), and the table equals the one of
+    instances created anew for every run, bit for bit."""
+    path = tmp_path / "reuse.toml"
+    path.write_text(f"""
+[fmus]
+tyre = "{FMU_PATH}"
+car = "{CAR_FMU}"
+[scenario]
+duration = 0.05
+[road]
+bump_start = 0.5
+[factors]
+"tyre.load" = [2452.5, 2600.0]
+"road.bump_height" = [0.005, 0.01, 0.015, 0.02]
+[metrics]
+peak = ["hubFz", "bodyAcc"]
+wk_rms = ["bodyAcc"]
+""")
+    spec = load(path)
+    fresh, reused = tmp_path / "fresh", tmp_path / "reused"
+    engine.sweep(spec, fresh, workers=1, chunk=8, reuse=False, report=lambda line: None)
+    engine.sweep(spec, reused, workers=1, chunk=8, reuse=True, report=lambda line: None)
+    a, b = engine.read_results(fresh), engine.read_results(reused)
+    assert b.column("restored").to_pylist() == [False, True, True, True] * 2
+    assert a.column("restored").to_pylist() == [False] * 8
+    assert engine.table_values(a) == engine.table_values(b)
+    assert set(b.column("status").to_pylist()) == {"ok"}

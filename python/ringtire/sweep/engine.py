@@ -11,8 +11,14 @@ row twice. A run that fails (an FMU error, a load the tyre cannot carry) is a ro
 ``error`` and the message, and a run past the spec's ``time_budget`` is stopped between two
 steps with status ``timeout``; neither stops the sweep.
 
-Not built yet: reusing FMU instances (``fmi2Reset``) and stationary states (serialised FMU
-states) between the runs of a worker, per-run time series, and ``ringtire-sweep plot``.
+With ``series=True`` (``--series``) the runs' time series go to the Parquet dataset ``series/``
+beside the rows (off by default: about 0.5 MB per second of simulated time at 1e-4 s).
+
+Each worker keeps its FMU instances between runs (:class:`ringtire.cosim.SlavePool`): a run whose
+tyre parameters an earlier run of the worker had restores that run's FMU state after
+initialisation (fmi2SetFMUstate: no Newton solve of the stationary state; column ``restored``),
+any other resets the instance (fmi2Reset) and initialises it. ``reuse=False`` (``--no-reuse``)
+creates and frees the instances of every run instead.
 """
 
 from __future__ import annotations
@@ -29,7 +35,7 @@ from .. import cosim, metrics
 from .spec import OUTPUT_METRICS, Run, Spec
 
 #: Columns every row has besides its factors and metrics.
-STATUS_COLUMNS = ("run", "status", "message", "wall_s", "worker")
+STATUS_COLUMNS = ("run", "status", "message", "restored", "wall_s", "worker")
 
 
 def metric_columns(spec: Spec) -> List[str]:
@@ -38,9 +44,13 @@ def metric_columns(spec: Spec) -> List[str]:
     return cols + [m for m in ("wheel_load_coefficient", "lift_off_time") if spec.metrics.get(m)]
 
 
-def run_one(spec: Spec, run: Run) -> Dict[str, object]:
+def run_one(spec: Spec, run: Run, series: Optional[list] = None,
+            pool: Optional[cosim.SlavePool] = None) -> Dict[str, object]:
     """Runs one co-simulation and returns its row: the run's index, its factors, its metrics
-    (NaN if it failed), status, message, wall time (s) and worker (host:pid)."""
+    (NaN if it failed), status, message, whether the tyre's state after initialisation was
+    restored from an earlier run of this worker (`pool`), wall time (s) and worker (host:pid).
+    With `series` (a list), appends the run's history to it (a columns dict with the run's
+    index), if it ran."""
     start = time.perf_counter()
     row: Dict[str, object] = {"run": run.index, **{f"factor.{k}": v for k, v in run.factors.items()}}
     values = {c: math.nan for c in metric_columns(spec)}
@@ -49,15 +59,20 @@ def run_one(spec: Spec, run: Run) -> Dict[str, object]:
         if spec.car_fmu is None:
             raise ValueError("the engine co-simulates RingTire with QuarterCar: name [fmus] car")
         deadline = time.monotonic() + spec.time_budget if math.isfinite(spec.time_budget) else None
+        if pool is not None:
+            pool.last.clear()
         h = cosim.run_fmpy(run.scenario, spec.step, scheme=spec.master, ringtire_fmu=spec.tyre_fmu,
-                           quartercar_fmu=spec.car_fmu, deadline=deadline)
+                           quartercar_fmu=spec.car_fmu, deadline=deadline, pool=pool)
         values.update(_metrics(spec, run, h))
+        if series is not None:
+            series.append({"run": [run.index] * len(h.time), **{c: getattr(h, c) for c in cosim.COLUMNS}})
     except cosim.RunTimeout as exc:
         status, message = "timeout", str(exc)
     except Exception as exc:  # one failing run never stops the sweep
         status, message = "error", f"{type(exc).__name__}: {exc}"
     row.update(values)
-    row.update(status=status, message=message, wall_s=time.perf_counter() - start,
+    restored = bool(pool is not None and pool.last.get("tyre", False))
+    row.update(status=status, message=message, restored=restored, wall_s=time.perf_counter() - start,
                worker=f"{socket.gethostname()}:{os.getpid()}")
     return row
 
@@ -77,10 +92,25 @@ def _metrics(spec: Spec, run: Run, h: cosim.History) -> Dict[str, float]:
     return out
 
 
-def run_chunk(spec: Spec, indices: Sequence[int]) -> List[Dict[str, object]]:
-    """The rows of the runs `indices` (a task of the sweep, on a worker)."""
+_POOL: Optional[cosim.SlavePool] = None
+
+
+def worker_pool() -> cosim.SlavePool:
+    """This process's instances and saved states (kept across the chunks it runs)."""
+    global _POOL
+    if _POOL is None:
+        _POOL = cosim.SlavePool()
+    return _POOL
+
+
+def run_chunk(spec: Spec, indices: Sequence[int], series: bool = False, reuse: bool = True):
+    """The rows of the runs `indices` (a task of the sweep, on a worker), and with `series` their
+    histories (else None). With `reuse`, the worker's instances are reused and runs with the
+    tyre parameters of an earlier run restore its state after initialisation."""
     runs = spec.runs()
-    return [run_one(spec, runs[i]) for i in indices]
+    histories: Optional[list] = [] if series else None
+    pool = worker_pool() if reuse else None
+    return [run_one(spec, runs[i], histories, pool) for i in indices], histories
 
 
 # ------------------------------------------------------------------------------------------------
@@ -99,6 +129,24 @@ def write_part(out: Path, rows: List[Dict[str, object]]) -> Path:
     path = part_path(out, min(int(r["run"]) for r in rows))
     tmp = path.with_suffix(".tmp")
     pq.write_table(pa.Table.from_pylist(rows), tmp)
+    os.replace(tmp, path)
+    return path
+
+
+def write_series(out: Path, first: int, histories: list) -> Optional[Path]:
+    """The histories of a chunk's runs as one file of the Parquet dataset ``series/`` (long
+    format: a row per run and time; read with ``pyarrow.dataset.dataset(out / "series")``)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    if not histories:
+        return None
+    folder = Path(out) / "series"
+    folder.mkdir(exist_ok=True)
+    table = pa.concat_tables([pa.table({k: pa.array(v) for k, v in h.items()}) for h in histories])
+    path = folder / f"part-{first:06d}.parquet"
+    tmp = path.with_suffix(".tmp")
+    pq.write_table(table, tmp)
     os.replace(tmp, path)
     return path
 
@@ -135,10 +183,12 @@ def chunks_of(indices: Sequence[int], size: int) -> List[List[int]]:
 
 
 def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool = False, chunk: int = 0,
-          workers: int = 0, report: Optional[Callable[[str], None]] = None) -> Dict[str, object]:
+          workers: int = 0, report: Optional[Callable[[str], None]] = None, series: bool = False,
+          reuse: bool = True) -> Dict[str, object]:
     """Runs the spec's runs (those no part in `out` holds, with `resume`) on the Dask scheduler at
     `scheduler`, or on a LocalCluster of `workers` processes (default: the machine's cores), one
-    thread each. Returns a summary: runs planned, run now, failed, wall time."""
+    thread each; with `series`, the runs' histories too (``series/``, written before the rows of
+    their chunk). Returns a summary: runs planned, run now, failed, wall time."""
     from dask.distributed import Client, LocalCluster, as_completed
 
     out = Path(out)
@@ -162,10 +212,13 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
     try:
         nworkers = max(1, len(client.scheduler_info()["workers"]))
         size = chunk or max(1, min(16, math.ceil(len(todo) / (4 * nworkers))))
-        futures = [client.submit(run_chunk, spec, c, key=f"ringtire-sweep-{spec.path.stem}-{c[0]}-{c[-1]}-{time.time_ns()}")
+        futures = [client.submit(run_chunk, spec, c, series, reuse,
+                                 key=f"ringtire-sweep-{spec.path.stem}-{c[0]}-{c[-1]}-{time.time_ns()}")
                    for c in chunks_of(todo, size)]
         for future in as_completed(futures):
-            rows = future.result()
+            rows, histories = future.result()
+            if histories:
+                write_series(out, min(int(r["run"]) for r in rows), histories)
             write_part(out, rows)
             future.release()  # written: the scheduler may forget it (a lost worker's result is not recomputed)
             ran += len(rows)
@@ -187,6 +240,7 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
 
 
 def table_values(table, columns: Optional[Iterable[str]] = None) -> Dict[str, list]:
-    """The table's columns as lists (for comparisons), without wall time and worker."""
-    names = [c for c in (columns or table.column_names) if c not in ("wall_s", "worker")]
+    """The table's columns as lists (for comparisons), without where and how fast a run ran (wall
+    time, worker, whether its worker had the state to restore)."""
+    names = [c for c in (columns or table.column_names) if c not in ("wall_s", "worker", "restored")]
     return {c: table.column(c).to_pylist() for c in names}
