@@ -61,7 +61,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         summary = sweep(spec, args.out, scheduler=args.scheduler, resume=args.resume, chunk=args.chunk,
                         workers=args.workers, series=args.series, reuse=not args.no_reuse)
-    except FileExistsError as exc:
+    except (FileExistsError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     return 0 if summary["failed"] == 0 else 1

@@ -35,7 +35,7 @@ from .. import cosim, metrics
 from .spec import OUTPUT_METRICS, Run, Spec
 
 #: Columns every row has besides its factors and metrics.
-STATUS_COLUMNS = ("run", "status", "message", "restored", "wall_s", "worker")
+STATUS_COLUMNS = ("run", "status", "message", "restored", "wall_s", "worker", "worker_rss_mb")
 
 
 def metric_columns(spec: Spec) -> List[str]:
@@ -48,7 +48,8 @@ def run_one(spec: Spec, run: Run, series: Optional[list] = None,
             pool: Optional[cosim.SlavePool] = None) -> Dict[str, object]:
     """Runs one co-simulation and returns its row: the run's index, its factors, its metrics
     (NaN if it failed), status, message, whether the tyre's state after initialisation was
-    restored from an earlier run of this worker (`pool`), wall time (s) and worker (host:pid).
+    restored from an earlier run of this worker (`pool`), wall time (s), worker (host:pid) and
+    the worker's resident memory after the run (MiB).
     With `series` (a list), appends the run's history to it (a columns dict with the run's
     index), if it ran."""
     start = time.perf_counter()
@@ -73,8 +74,15 @@ def run_one(spec: Spec, run: Run, series: Optional[list] = None,
     row.update(values)
     restored = bool(pool is not None and pool.last.get("tyre", False))
     row.update(status=status, message=message, restored=restored, wall_s=time.perf_counter() - start,
-               worker=f"{socket.gethostname()}:{os.getpid()}")
+               worker=f"{socket.gethostname()}:{os.getpid()}", worker_rss_mb=_rss_mb())
     return row
+
+
+def _rss_mb() -> float:
+    """The worker process's resident memory after the run, MiB."""
+    import psutil
+
+    return psutil.Process().memory_info().rss / 2**20
 
 
 def _metrics(spec: Spec, run: Run, h: cosim.History) -> Dict[str, float]:
@@ -191,6 +199,9 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
     their chunk). Returns a summary: runs planned, run now, failed, wall time."""
     from dask.distributed import Client, LocalCluster, as_completed
 
+    if spec.car_fmu is None:
+        raise ValueError(f"{spec.path}: the engine co-simulates RingTire with QuarterCar: name the car FMU "
+                         f"([fmus] car = ...)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     runs = spec.runs()
@@ -242,5 +253,5 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
 def table_values(table, columns: Optional[Iterable[str]] = None) -> Dict[str, list]:
     """The table's columns as lists (for comparisons), without where and how fast a run ran (wall
     time, worker, whether its worker had the state to restore)."""
-    names = [c for c in (columns or table.column_names) if c not in ("wall_s", "worker", "restored")]
+    names = [c for c in (columns or table.column_names) if c not in ("wall_s", "worker", "worker_rss_mb", "restored")]
     return {c: table.column(c).to_pylist() for c in names}

@@ -10,6 +10,7 @@ from collections import defaultdict
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
+from . import engine
 from .engine import read_results
 
 Series = Dict[object, Tuple[List[float], List[float], List[float], List[float]]]
@@ -23,7 +24,7 @@ def series(out: Path, metric: str, x: str, by: Optional[str] = None) -> Series:
     names = table.column_names
     factors = sorted(c[len("factor."):] for c in names if c.startswith("factor."))
     metrics = [c for c in names if not c.startswith("factor.") and c not in
-               ("run", "status", "message", "restored", "wall_s", "worker")]
+               engine.STATUS_COLUMNS]
     if metric not in metrics:
         raise ValueError(f"metric {metric!r} is not in the table (its metrics: {', '.join(metrics)})")
     for name in (x, by):
