@@ -756,6 +756,56 @@ def run_fmpy(
     return History.from_array(out, label=label)
 
 
+def run_fixed_axle(
+    scenario: Scenario,
+    step: float = 1e-4,
+    road: Optional[np.ndarray] = None,
+    ringtire_fmu: Path = RINGTIRE_FMU,
+    deadline: Optional[float] = None,
+    pool: Optional[SlavePool] = None,
+) -> History:
+    """RingTire alone with its wheel centre held at the stationary height (hubZ = 0: a fixed-axle
+    test), fed the road heights at t_k = k step (``road``, default :func:`road_samples`; unused
+    with the footprint on the tyre's own road) as :func:`run_fmpy` feeds them. The car's columns
+    of the history (bodyZ, bodyAcc) are NaN; hubZ is 0. ``deadline`` and ``pool`` as for
+    :func:`run_fmpy`."""
+    n = scenario.steps(step)
+    road = _road_for(scenario, step, road)
+    model = load_fmu(ringtire_fmu)
+    tyre = _Slave(model, "tyre") if pool is None else pool.slave(model, "tyre")
+    out = np.full((n + 1, len(COLUMNS)), np.nan)
+    out[:, 0] = step * np.arange(n + 1)
+    out[:, 1] = road
+    out[:, 3] = 0.0
+    try:
+        if pool is None:
+            tyre.initialize(scenario.tyre_parameters())
+        else:
+            pool.start(tyre, scenario.tyre_parameters())
+        t_out = tyre.vrs(["hubFz", "contactForce"])
+        t_in = tyre.vrs(["roadZ", "hubZ"])
+        ts = tyre.slave
+        k = 0
+        try:
+            for k in range(n + 1):
+                if deadline is not None and k % 100 == 0 and time.monotonic() > deadline:
+                    raise RunTimeout(f"stopped at t = {k * step:g} s of {n * step:g} s: past its time budget")
+                ts.setReal(t_in, [road[k], 0.0])
+                out[k, 2], out[k, 6] = ts.getReal(t_out)
+                if k < n:
+                    ts.doStep(out[k, 0], step)
+        except RunTimeout:
+            raise
+        except Exception as exc:
+            msgs = "\n".join(tyre.messages[-5:])
+            raise CosimError(f"fmpy fixed-axle run failed in step {k} (t = {k * step:g} s): {exc}"
+                             + (f"\nFMU log:\n{msgs}" if msgs else "")) from exc
+    finally:
+        if pool is None:
+            tyre.close()
+    return History.from_array(out, label=f"fmpy fixed axle h={step:g}")
+
+
 # ------------------------------------------------------------------------------------------------
 # The libcosim master
 

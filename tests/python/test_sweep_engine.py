@@ -267,3 +267,40 @@ wk_rms = ["bodyAcc"]
     assert a.column("restored").to_pylist() == [False] * 8
     assert engine.table_values(a) == engine.table_values(b)
     assert set(b.column("status").to_pylist()) == {"ok"}
+
+
+def test_ringtire_alone_holds_its_axle_and_feels_only_the_road(tmp_path):
+    """No car FMU: RingTire with its wheel centre held. On the flat road (bump height 0) hubFz is
+    the load throughout (to 1e-9) and the wheel-load coefficient vanishes; over bumps the peak
+    force grows with the bump's height."""
+    path = tmp_path / "alone.toml"
+    path.write_text(f"""
+[fmus]
+tyre = "{FMU_PATH}"
+[scenario]
+duration = 0.05
+[road]
+bump_start = 0.5
+[factors]
+"road.bump_height" = [0.0, 0.002, 0.004, 0.008]
+[metrics]
+peak = ["hubFz", "contactForce"]
+wheel_load_coefficient = true
+""")
+    out = tmp_path / "results"
+    engine.sweep(load(path), out, workers=1, report=lambda line: None, series=True)
+    rows = engine.read_results(out).to_pylist()
+    assert [r["status"] for r in rows] == ["ok"] * 4, rows
+    load_n = 2452.5  # RingTire's default load
+    assert abs(rows[0]["peak.hubFz"] - load_n) <= 1e-9 * load_n and rows[0]["wheel_load_coefficient"] < 1e-9
+    peaks = [r["peak.hubFz"] for r in rows]
+    assert all(a < b for a, b in zip(peaks, peaks[1:])), peaks
+    import numpy as np
+    import pyarrow.dataset as ds
+
+    series = ds.dataset(out / "series", format="parquet").to_table().to_pydict()
+    run = np.array(series["run"])
+    for r in rows:  # the coefficient against numpy on the stored series
+        fz = np.array(series["hubFz"])[run == r["run"]]
+        assert r["wheel_load_coefficient"] == np.std(fz) / load_n
+        assert np.all(np.array(series["hubZ"])[run == r["run"]] == 0.0)

@@ -57,13 +57,14 @@ def run_one(spec: Spec, run: Run, series: Optional[list] = None,
     values = {c: math.nan for c in metric_columns(spec)}
     status, message = "ok", ""
     try:
-        if spec.car_fmu is None:
-            raise ValueError("the engine co-simulates RingTire with QuarterCar: name [fmus] car")
         deadline = time.monotonic() + spec.time_budget if math.isfinite(spec.time_budget) else None
         if pool is not None:
             pool.last.clear()
-        h = cosim.run_fmpy(run.scenario, spec.step, scheme=spec.master, ringtire_fmu=spec.tyre_fmu,
-                           quartercar_fmu=spec.car_fmu, deadline=deadline, pool=pool)
+        if spec.car_fmu is None:  # RingTire alone: the wheel centre held (a fixed-axle test)
+            h = cosim.run_fixed_axle(run.scenario, spec.step, ringtire_fmu=spec.tyre_fmu, deadline=deadline, pool=pool)
+        else:
+            h = cosim.run_fmpy(run.scenario, spec.step, scheme=spec.master, ringtire_fmu=spec.tyre_fmu,
+                               quartercar_fmu=spec.car_fmu, deadline=deadline, pool=pool)
         values.update(_metrics(spec, run, h))
         if series is not None:
             series.append({"run": [run.index] * len(h.time), **{c: getattr(h, c) for c in cosim.COLUMNS}})
@@ -199,9 +200,6 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
     their chunk). Returns a summary: runs planned, run now, failed, wall time."""
     from dask.distributed import Client, LocalCluster, as_completed
 
-    if spec.car_fmu is None:
-        raise ValueError(f"{spec.path}: the engine co-simulates RingTire with QuarterCar: name the car FMU "
-                         f"([fmus] car = ...)")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     runs = spec.runs()

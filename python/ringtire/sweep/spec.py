@@ -5,7 +5,8 @@ design-of-experiments study, read and checked before anything runs.
 
     [fmus]                       # paths relative to the spec file's folder
     tyre = "../target/fmu/RingTire.fmu"
-    car = "../target/fmu/QuarterCar.fmu"     # optional: RingTire + QuarterCar at the wheel centre
+    car = "../target/fmu/QuarterCar.fmu"     # RingTire + QuarterCar at the wheel centre; without
+                                             # it RingTire alone, its wheel centre held (fixed axle)
 
     [scenario]
     duration = 0.5               # s
