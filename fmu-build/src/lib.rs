@@ -153,6 +153,14 @@ pub fn build_win64_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> 
     let rustc = std::env::var_os("RINGTIRE_WIN64_RUSTC").unwrap_or_else(|| WIN64_RUSTC.into());
     let triple = "x86_64-pc-windows-gnu";
     let dir = target_dir().join("win64");
+    // dlltool names the standard library's import stubs after rustc's random temporary folder
+    // unless run through this wrapper (see its comment): another DLL every build otherwise.
+    let dlltool = workspace_root().join("fmu-build").join("dlltool-stable-names");
+    let dlltool = dlltool
+        .to_str()
+        .filter(|p| !p.contains(char::is_whitespace))
+        .ok_or_else(|| format!("{}: the win64 build needs a checkout path without spaces", dlltool.display()))?
+        .to_owned();
     let mut cmd = Command::new(&cargo);
     cmd.current_dir(workspace_root())
         .env_remove("RUSTUP_TOOLCHAIN")
@@ -163,7 +171,10 @@ pub fn build_win64_libraries(specs: &[FmuSpec]) -> Result<Vec<PathBuf>, String> 
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", "x86_64-w64-mingw32-gcc")
         // GNU ld writes the link time into the PE header and the export directory unless told
         // not to: without it the same sources give a different DLL (and .fmu) every build.
-        .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS", "-C link-arg=-Wl,--no-insert-timestamp")
+        .env(
+            "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUSTFLAGS",
+            format!("-C link-arg=-Wl,--no-insert-timestamp -C dlltool={dlltool}"),
+        )
         .args(["build", "-Zbuild-std=std,panic_abort", "--target", triple, "--profile", PROFILE]);
     for s in specs {
         cmd.args(["-p", s.cdylib_package]);

@@ -160,6 +160,28 @@ def test_the_dll_carries_no_link_time(name):
     assert stamps == {"COFF header": 0, "export directory": 0, "debug directory present": 0}, stamps
 
 
+@pytest.mark.parametrize("name", sorted(FMUS))
+def test_the_dll_names_no_build_folder(name, tmp_path):
+    """Nor the builder's folders: rustc's import stubs for the system DLLs the standard library
+    loads (raw-dylib, made by dlltool) are named after the file dlltool writes; without
+    fmu-build's dlltool-stable-names wrapper, after its path in a randomly named temporary
+    folder (..._deps_rustcXXXXXX_bcryptprimitives_dll_imports_lib_iname), which changed the
+    symbol names, the order of the import tables and so the DLL in every build."""
+    dll = tmp_path / f"{name}.dll"
+    dll.write_bytes(member(name, f"binaries/win64/{name}.dll"))
+    nm = shutil.which("x86_64-w64-mingw32-nm")
+    assert nm, "x86_64-w64-mingw32-nm (binutils-mingw-w64-x86-64) is needed"
+    symbols = subprocess.run([nm, str(dll)], check=True, capture_output=True, text=True).stdout
+    stubs = {line.split()[-1] for line in symbols.splitlines() if line.endswith("_imports_lib_iname")}
+    assert stubs, "no raw-dylib import stub symbols: did the standard library stop using them?"
+    dump = subprocess.run([MINGW_OBJDUMP, "-p", str(dll)], check=True, capture_output=True, text=True).stdout
+    imported = re.findall(r"DLL Name: (\S+)", dump)
+    named = {"__" + re.sub(r"[.-]", "_", d) + "_imports_lib_iname" for d in imported}
+    assert stubs <= named, (sorted(stubs), imported)  # each stub named after the DLL it imports alone
+    found = re.findall(r"\S*(?:_deps_rustc[A-Za-z0-9]{6}_|target_win64)\S*", symbols)
+    assert not found, found[:5]
+
+
 @pytest.mark.parametrize("name, mode", [("RingTire", "default"), ("RingTire", "forced"), ("QuarterCar", "quarter-car")])
 def test_under_wine_the_outputs_equal_linux64s(name, mode, wine_dir, linux_run_fmu, tmp_path):
     """0.2 s at h = 1e-4 s: RingTire at rest (hubFz = the load) and under a 150 Hz base force,
