@@ -31,13 +31,16 @@ def _artefacts(cli_path):
             pytest.fail(f"{path} is missing: build the FMUs with ./scripts/build-fmu", pytrace=False)
 
 
+def spec_file(tmp_path: Path, name: str, body: str, car: bool = True) -> Path:
+    """A spec naming the built FMUs (the car's too unless `car` is false), then `body`."""
+    path = tmp_path / name
+    path.write_text(f'[fmus]\ntyre = "{FMU_PATH}"\n' + (f'car = "{CAR_FMU}"\n' if car else "") + body)
+    return path
+
+
 def write_spec(tmp_path: Path, loads=(2000.0, 2200.0, 2452.5, 2700.0), duration: float = 0.05) -> Path:
     heights = [0.002 * (k + 1) for k in range(RUNS // (2 * len(loads)))]
-    path = tmp_path / "study.toml"
-    path.write_text(f"""
-[fmus]
-tyre = "{FMU_PATH}"
-car = "{CAR_FMU}"
+    path = spec_file(tmp_path, "study.toml", f"""
 
 [scenario]
 duration = {duration}
@@ -183,11 +186,7 @@ def test_a_run_the_fmu_refuses_is_an_error_row_and_the_others_run(tmp_path):
 
 
 def test_a_run_past_its_time_budget_is_stopped_between_steps_as_a_timeout_row(tmp_path):
-    path = tmp_path / "budget.toml"
-    path.write_text(f"""
-[fmus]
-tyre = "{FMU_PATH}"
-car = "{CAR_FMU}"
+    path = spec_file(tmp_path, "budget.toml", """
 [scenario]
 duration = 5.0
 time_budget = 0.2
@@ -210,11 +209,7 @@ def test_the_time_series_dataset_holds_each_run_and_agrees_with_its_metrics(tmp_
     import numpy as np
     import pyarrow.dataset as ds
 
-    path = tmp_path / "series.toml"
-    path.write_text(f"""
-[fmus]
-tyre = "{FMU_PATH}"
-car = "{CAR_FMU}"
+    path = spec_file(tmp_path, "series.toml", """
 [scenario]
 duration = 0.05
 [road]
@@ -242,11 +237,7 @@ def test_reused_instances_and_restored_stationary_states_give_the_same_table(tmp
     """One worker, one chunk of 2 tyre loads x 4 bump heights: the runs after the first of each
     load restore its state after initialisation (6 of 8), and the table equals the one of
     instances created anew for every run, bit for bit."""
-    path = tmp_path / "reuse.toml"
-    path.write_text(f"""
-[fmus]
-tyre = "{FMU_PATH}"
-car = "{CAR_FMU}"
+    path = spec_file(tmp_path, "reuse.toml", """
 [scenario]
 duration = 0.05
 [road]
@@ -273,10 +264,7 @@ def test_ringtire_alone_holds_its_axle_and_feels_only_the_road(tmp_path):
     """No car FMU: RingTire with its wheel centre held. On the flat road (bump height 0) hubFz is
     the load throughout (to 1e-9) and the wheel-load coefficient vanishes; over bumps the peak
     force grows with the bump's height."""
-    path = tmp_path / "alone.toml"
-    path.write_text(f"""
-[fmus]
-tyre = "{FMU_PATH}"
+    path = spec_file(tmp_path, "alone.toml", """
 [scenario]
 duration = 0.05
 [road]
@@ -286,7 +274,7 @@ bump_start = 0.5
 [metrics]
 peak = ["hubFz", "contactForce"]
 wheel_load_coefficient = true
-""")
+""", car=False)
     out = tmp_path / "results"
     engine.sweep(load(path), out, workers=1, report=lambda line: None, series=True)
     rows = engine.read_results(out).to_pylist()
