@@ -168,6 +168,10 @@ def test_an_interrupted_sweep_completes_with_resume_running_only_the_missing_run
     table = engine.read_results(out)
     assert table.column("run").to_pylist() == list(range(RUNS))
     assert set(table.column("status").to_pylist()) == {"ok"}
+    # The folder's results came from that spec: another one (a longer duration) is refused.
+    changed = load(write_spec(tmp_path, duration=0.2))
+    with pytest.raises(FileExistsError, match="another spec than"):
+        engine.sweep(changed, out, resume=True, workers=1, report=lambda line: None)
 
 
 def test_a_run_the_fmu_refuses_is_an_error_row_and_the_others_run(tmp_path):

@@ -5,7 +5,9 @@ run stays small); each worker process loads (extracts) an FMU once and keeps it
 (:func:`ringtire.cosim.load_fmu`). The client writes every chunk that completes as one Parquet
 file ``part-<first run>.parquet`` in the output folder (written to a temporary name, then
 renamed), so an interrupted sweep keeps what it finished and ``resume=True`` runs only the runs
-no part holds. A worker that dies takes its chunk with it; the scheduler gives the chunk to
+no part holds; ``sweep.json`` records the SHA-256 of the spec file and the FMUs, and results of
+another spec or FMU are never added to. On a terminal the progress (runs done, failed, rate,
+time left) is one line redrawn in place, else a line per chunk. A worker that dies takes its chunk with it; the scheduler gives the chunk to
 another worker, and the client, which writes each chunk once when its result arrives, writes no
 row twice. A run that fails (an FMU error, a load the tyre cannot carry) is a row with status
 ``error`` and the message, and a run past the spec's ``time_budget`` is stopped between two
@@ -187,6 +189,42 @@ def done_runs(out: Path) -> set:
 # The sweep
 
 
+def fingerprint(spec: Spec) -> Dict[str, str]:
+    """SHA-256 of the spec file and of the FMUs it names: what the results in a folder came from."""
+    import hashlib
+
+    files = {"spec": spec.path, "tyre_fmu": spec.tyre_fmu}
+    if spec.car_fmu is not None:
+        files["car_fmu"] = spec.car_fmu
+    return {k: hashlib.sha256(Path(p).read_bytes()).hexdigest() for k, p in files.items()}
+
+
+def check_origin(spec: Spec, out: Path) -> None:
+    """Records where the results in `out` come from (``sweep.json``), or refuses to add to
+    results of another spec or FMU."""
+    import json
+
+    mine = fingerprint(spec)
+    record = Path(out) / "sweep.json"
+    if record.is_file():
+        theirs = json.loads(record.read_text()).get("sha256", {})
+        changed = sorted(k for k in set(mine) | set(theirs) if mine.get(k) != theirs.get(k))
+        if changed:
+            raise FileExistsError(f"{out} holds results of another {' and '.join(changed)} than {spec.path} names now "
+                                  f"(sha256 in {record}): run into another folder")
+    else:
+        record.write_text(json.dumps({"spec": str(spec.path), "sha256": mine}, indent=2) + "\n")
+
+
+def _progress_line(line: str) -> None:
+    """The default report: on a terminal one line redrawn in place (a progress bar's line), else
+    a line per report (a log)."""
+    if sys.stderr.isatty() and line.startswith("runs "):
+        print(f"\r{line}\x1b[K", end="", file=sys.stderr, flush=True)
+    else:
+        print(line, file=sys.stderr, flush=True)
+
+
 def chunks_of(indices: Sequence[int], size: int) -> List[List[int]]:
     return [list(indices[k:k + size]) for k in range(0, len(indices), size)]
 
@@ -207,8 +245,9 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
     if done and not resume:
         raise FileExistsError(f"{out} already holds results of {len(done)} runs: resume them (--resume) or "
                               f"choose another folder")
+    check_origin(spec, out)
     todo = [r.index for r in runs if r.index not in done]
-    say = report or (lambda line: print(line, file=sys.stderr, flush=True))
+    say = report or _progress_line
     start = time.perf_counter()
     cluster = None
     if scheduler:
@@ -243,6 +282,8 @@ def sweep(spec: Spec, out: Path, scheduler: Optional[str] = None, resume: bool =
             cluster.close()
     wall = time.perf_counter() - start
     summary = {"planned": len(runs), "ran": ran, "failed": failed, "already_done": len(done), "wall_s": wall}
+    if report is None and sys.stderr.isatty():
+        print(file=sys.stderr)  # end the redrawn progress line
     say(f"sweep {spec.path.name}: {ran} runs in {wall:.1f} s ({failed} failed; {len(done)} done before), "
         f"results in {out}")
     return summary
