@@ -5,6 +5,7 @@
 //! polyline [`ringtire::contact::RoadCurve`] a shape is sampled into.
 
 pub mod crg;
+pub mod sampled;
 pub mod samples;
 pub mod shape;
 pub mod spec;

@@ -18,7 +18,13 @@ pub struct RoadCurve {
     bottom: f64,
     /// Whether the polyline turns at each vertex.
     corner: Vec<bool>,
+    /// The lowest and highest z of each block of [`BLOCK`] vertices (block j: vertices
+    /// j BLOCK .. (j + 1) BLOCK), so that searches over a dense road skip what cannot matter.
+    blocks: Vec<(f64, f64)>,
 }
+
+/// Vertices per block of [`RoadCurve`]'s height bounds.
+const BLOCK: usize = 16;
 
 /// The point of the road curve nearest to a point P = (s, z), with the signed distance.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,7 +44,7 @@ pub struct ClosestPoint {
 impl RoadCurve {
     /// A flat road at height 0.
     pub fn flat() -> Self {
-        Self { s: vec![0.0], z: vec![0.0], top: 0.0, bottom: 0.0, corner: vec![false] }
+        Self { s: vec![0.0], z: vec![0.0], top: 0.0, bottom: 0.0, corner: vec![false], blocks: vec![(0.0, 0.0)] }
     }
 
     /// A tabulated profile. `s` must be finite and non-decreasing (at most two vertices at one s,
@@ -74,7 +80,11 @@ impl RoadCurve {
             }
         }
         let (top, bottom) = z.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(hi, lo), &v| (hi.max(v), lo.min(v)));
-        let mut road = Self { s, z, top, bottom, corner: Vec::new() };
+        let blocks = z
+            .chunks(BLOCK)
+            .map(|b| b.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v))))
+            .collect();
+        let mut road = Self { s, z, top, bottom, corner: Vec::new(), blocks };
         road.corner = (0..road.s.len()).map(|k| road.turns_at(k)).collect();
         Ok(road)
     }
@@ -101,9 +111,17 @@ impl RoadCurve {
         let n = self.s.len();
         let mut k = self.s.partition_point(|&x| x < s0).saturating_sub(1);
         let (mut lo, mut hi) = (self.z[k], self.z[k]);
+        // Vertex k + 1 counts while s_k <= s1: a whole block at once when it starts at k + 1 and
+        // every vertex before its last is at or before s1 (s does not decrease).
         while k + 1 < n && self.s[k] <= s1 {
-            k += 1;
-            (lo, hi) = (lo.min(self.z[k]), hi.max(self.z[k]));
+            if (k + 1) % BLOCK == 0 && k + BLOCK < n && self.s[k + BLOCK - 1] <= s1 {
+                let (a, b) = self.blocks[(k + 1) / BLOCK];
+                (lo, hi) = (lo.min(a), hi.max(b));
+                k += BLOCK;
+            } else {
+                k += 1;
+                (lo, hi) = (lo.min(self.z[k]), hi.max(self.z[k]));
+            }
         }
         (lo, hi)
     }
@@ -147,36 +165,85 @@ impl RoadCurve {
         let r = if below { radius.max(surface - z) } else { radius };
         let n = self.s.len();
         let mut best: Option<(f64, [f64; 2], bool)> = None; // (squared distance, point, at vertex)
-        let mut consider = |c: [f64; 2], at_vertex: bool| {
-            let d2 = (s - c[0]).powi(2) + (z - c[1]).powi(2);
-            if best.is_none_or(|(b, _, _)| d2 < b) {
-                best = Some((d2, c, at_vertex));
-            }
-        };
-        // The level continuations beyond the ends: the foot of the perpendicular if it lies on
-        // them (the end vertices themselves are segment ends below).
-        if s < self.s[0] {
-            consider([s, self.z[0]], false);
-        }
-        if s > self.s[n - 1] {
-            consider([s, self.z[n - 1]], false);
-        }
-        // Segments reaching into [s - r, s + r].
+        // The candidates: the level continuations beyond the ends (the foot of the perpendicular
+        // if it lies on them; the end vertices themselves are segment ends), the feet on the
+        // segments reaching into [s - r, s + r], their vertices (corners unless the road is
+        // straight through them).
         let first = self.s.partition_point(|&x| x < s - r).saturating_sub(1);
-        let mut k = first;
-        while k < n && (k == first || self.s[k] <= s + r) {
-            if k + 1 < n {
-                let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
-                let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-                let len2 = dx * dx + dz * dz;
-                let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                if t > 0.0 && t < 1.0 {
-                    consider([a[0] + t * dx, a[1] + t * dz], false);
+        if first + 2 * BLOCK >= n || self.s[first + 2 * BLOCK] > s + r {
+            // Few vertices there: every one of them.
+            let mut consider = |c: [f64; 2], at_vertex: bool| {
+                let d2 = (s - c[0]).powi(2) + (z - c[1]).powi(2);
+                if best.is_none_or(|(b, _, _)| d2 < b) {
+                    best = Some((d2, c, at_vertex));
                 }
+            };
+            if s < self.s[0] {
+                consider([s, self.z[0]], false);
             }
-            // The vertex itself: a corner unless the road is straight through it.
-            consider([self.s[k], self.z[k]], self.corner[k]);
-            k += 1;
+            if s > self.s[n - 1] {
+                consider([s, self.z[n - 1]], false);
+            }
+            let mut k = first;
+            while k < n && (k == first || self.s[k] <= s + r) {
+                if k + 1 < n {
+                    let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
+                    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+                    let len2 = dx * dx + dz * dz;
+                    let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                    if t > 0.0 && t < 1.0 {
+                        consider([a[0] + t * dx, a[1] + t * dz], false);
+                    }
+                }
+                consider([self.s[k], self.z[k]], self.corner[k]);
+                k += 1;
+            }
+        } else {
+            // A dense road: the road's point (s, surface) is |z - surface| away, so nothing
+            // farther horizontally can be nearest, and a block whose bounding box (its vertices
+            // and the next block's first, the end of its last segment) is farther than the
+            // nearest point so far holds nothing nearer: the same point as the search above.
+            let limit = r.min((z - surface).abs());
+            let mut limit2 = limit * limit;
+            let mut consider = |c: [f64; 2], at_vertex: bool, limit2: &mut f64| {
+                let d2 = (s - c[0]).powi(2) + (z - c[1]).powi(2);
+                if best.is_none_or(|(b, _, _)| d2 < b) {
+                    best = Some((d2, c, at_vertex));
+                    *limit2 = limit2.min(d2);
+                }
+            };
+            if s < self.s[0] {
+                consider([s, self.z[0]], false, &mut limit2);
+            }
+            if s > self.s[n - 1] {
+                consider([s, self.z[n - 1]], false, &mut limit2);
+            }
+            let first = self.s.partition_point(|&x| x < s - limit).saturating_sub(1);
+            let mut k = first;
+            while k < n && (k == first || self.s[k] <= s + limit) {
+                if k % BLOCK == 0 && k > first {
+                    let last = (k + BLOCK).min(n - 1);
+                    let (lo, hi) = self.blocks[k / BLOCK];
+                    let (lo, hi) = (lo.min(self.z[last]), hi.max(self.z[last]));
+                    let dx = (self.s[k] - s).max(0.0).max(s - self.s[last]);
+                    let dz = (lo - z).max(0.0).max(z - hi);
+                    if dx * dx + dz * dz > limit2 {
+                        k += BLOCK;
+                        continue;
+                    }
+                }
+                if k + 1 < n {
+                    let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
+                    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+                    let len2 = dx * dx + dz * dz;
+                    let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                    if t > 0.0 && t < 1.0 {
+                        consider([a[0] + t * dx, a[1] + t * dz], false, &mut limit2);
+                    }
+                }
+                consider([self.s[k], self.z[k]], self.corner[k], &mut limit2);
+                k += 1;
+            }
         }
         let (d2, c, at_vertex) = best?;
         let d = d2.sqrt();
@@ -203,8 +270,9 @@ impl RoadCurve {
         let before = if k == 0 { [1.0, 0.0] } else { dir(k - 1, k) };
         let after = if k + 1 == n { [1.0, 0.0] } else { dir(k, k + 1) };
         let cross = before[0] * after[1] - before[1] * after[0];
-        let scale = (before[0].hypot(before[1])) * (after[0].hypot(after[1]));
-        cross.abs() > 1e-12 * scale || before[0] * after[0] + before[1] * after[1] < 0.0
+        // |cross| > 1e-12 |before| |after|, squared (no square roots).
+        let scale2 = (before[0] * before[0] + before[1] * before[1]) * (after[0] * after[0] + after[1] * after[1]);
+        cross * cross > 1e-24 * scale2 || before[0] * after[0] + before[1] * after[1] < 0.0
     }
 
     /// The upward unit normal of the surface at s (of the segment there; level beyond the ends).
@@ -223,6 +291,93 @@ impl RoadCurve {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The nearest point by a search over every segment and vertex (RoadCurve::closest before
+    /// its search was limited), for comparison.
+    fn closest_everywhere(road: &RoadCurve, s: f64, z: f64, radius: f64) -> Option<ClosestPoint> {
+        if z - road.top > radius {
+            return None;
+        }
+        let surface = road.height(s);
+        let below = z < surface;
+        let r = if below { radius.max(surface - z) } else { radius };
+        let n = road.s.len();
+        let mut best: Option<(f64, [f64; 2], bool)> = None;
+        let mut consider = |c: [f64; 2], at_vertex: bool| {
+            let d2 = (s - c[0]).powi(2) + (z - c[1]).powi(2);
+            if best.is_none_or(|(b, _, _)| d2 < b) {
+                best = Some((d2, c, at_vertex));
+            }
+        };
+        if s < road.s[0] {
+            consider([s, road.z[0]], false);
+        }
+        if s > road.s[n - 1] {
+            consider([s, road.z[n - 1]], false);
+        }
+        for k in 0..n {
+            if k + 1 < n {
+                let (a, b) = ([road.s[k], road.z[k]], [road.s[k + 1], road.z[k + 1]]);
+                let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+                let len2 = dx * dx + dz * dz;
+                let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                if t > 0.0 && t < 1.0 {
+                    consider([a[0] + t * dx, a[1] + t * dz], false);
+                }
+            }
+            consider([road.s[k], road.z[k]], road.corner[k]);
+        }
+        let (d2, c, at_vertex) = best?;
+        let d = d2.sqrt();
+        if d > r && !below {
+            return None;
+        }
+        let normal = if d > 1e-12 * (1.0 + c[0].abs() + c[1].abs()) {
+            let sign = if below { -1.0 } else { 1.0 };
+            [sign * (s - c[0]) / d, sign * (z - c[1]) / d]
+        } else {
+            road.segment_normal(c[0])
+        };
+        Some(ClosestPoint { distance: if below { -d } else { d }, point: c, normal, at_vertex: at_vertex && d > 0.0 })
+    }
+
+    #[test]
+    fn the_limited_search_finds_the_nearest_point_of_the_whole_road() {
+        // A dense rough road (4000 vertices 0.1 mm apart, a cleat with vertical walls on it) and
+        // points above, on and below it: the nearest point, its normal and the height bounds
+        // are those of a search over every vertex, bit for bit.
+        let mut seed = 12345u64;
+        let mut rand = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut s, mut z) = (Vec::new(), Vec::new());
+        for k in 0..4000 {
+            let x = k as f64 * 1e-4;
+            let cleat = if (0.2..0.22).contains(&x) { 0.01 } else { 0.0 };
+            if (x - 0.2).abs() < 1e-12 || (x - 0.22).abs() < 1e-12 {
+                s.push(x);
+                z.push(if x < 0.21 { 0.0 } else { 0.01 });
+            }
+            s.push(x);
+            z.push(cleat + 2e-4 * (rand() - 0.5) + 0.003 * (x * 40.0).sin());
+        }
+        let road = RoadCurve::tabulated(s, z).unwrap();
+        for _ in 0..20_000 {
+            let (ps, pz, radius) = (-0.01 + 0.42 * rand(), -0.01 + 0.04 * rand(), 0.03 * rand());
+            assert_eq!(road.closest(ps, pz, radius), closest_everywhere(&road, ps, pz, radius), "{ps} {pz} {radius}");
+            let (a, b) = (ps, ps + 0.03 * rand());
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            let k0 = road.s.partition_point(|&x| x < a).saturating_sub(1);
+            let mut k = k0;
+            (lo, hi) = (lo.min(road.z[k]), hi.max(road.z[k]));
+            while k + 1 < road.s.len() && road.s[k] <= b {
+                k += 1;
+                (lo, hi) = (lo.min(road.z[k]), hi.max(road.z[k]));
+            }
+            assert_eq!(road.height_bounds(a, b), (lo, hi), "{a} {b}");
+        }
+    }
 
     fn cleat() -> RoadCurve {
         RoadCurve::tabulated(vec![0.0, 1.0, 1.0, 1.02, 1.02, 2.0], vec![0.0, 0.0, 0.01, 0.01, 0.0, 0.0]).unwrap()

@@ -268,24 +268,53 @@ def fed_run(fmus, speed_kmh, h, t_end, height):
 def test_the_road_fed_by_the_master_approaches_the_built_in_road(fmus):
     """road = 8 at 20 km/h over the 10 x 20 mm cleat with 2 mm corner radii: the master answers
     one height query per step at roadQueryX ahead, so the FMU knows the road every v h (0.56 mm
-    at h = 1e-4 s), a polyline through those samples, against the built-in cleat (sampled with
-    at least 32 chords per corner) at the same step. The cleat's vertical faces are known only
-    to within v h (a ramp between two samples), so the difference falls with h: measured
-    6.1e-3, 1.6e-3 and 6.7e-4 of the load at h = 1e-4, 5e-5 and 2.5e-5 s (a factor 3.8, then
-    2.4 per halving). Asserted: below 1e-3 of the load at 2.5e-5 s, below 1e-2 at 1e-4 s, and a
-    factor of at least 1.8 per halving of h (printed with -s). The issue's 1e-3 at h = 1e-4 s is
-    not met for this cleat at 20 km/h."""
+    at h = 1e-4 s) and joins the samples by their monotone cubic, against the built-in cleat
+    (roadStep 1e-5 m: 314 chords per corner; the default 32 turn the normal in steps of 0.05 rad,
+    which alone differ from a finer corner by 8e-4 of the load) at the same step. Where a face
+    rises between two samples the FMU cannot know, so the difference falls with h: measured
+    4.0e-3, 1.03e-3 and 3.2e-4 of the load at h = 1e-4, 5e-5 and 2.5e-5 s (a factor 3.9, then
+    3.2 per halving). Asserted: below 1e-3 of the load at 2.5e-5 s, below 1e-2 at 1e-4 s, and a
+    factor of at least 2.5 per halving of h (printed with -s). The issue's 1e-3 at h = 1e-4 s is
+    not met for this cleat at 20 km/h (a smooth road meets it: the next test)."""
     t_end = 0.1
     errors = {}
     for h in (1e-4, 5e-5, 2.5e-5):
         n = int(round(t_end / h))
-        ref = fmu_cleat_run(fmus, 20, n, {"roadEdgeRadius": EDGE, "maxStep": h, "roadStep": 1e-4}, h=h)
+        ref = fmu_cleat_run(fmus, 20, n, {"roadEdgeRadius": EDGE, "maxStep": h, "roadStep": 1e-5}, h=h)
         x_query, fed = fed_run(fmus, 20, h, t_end, cleat_height)
         errors[h] = np.max(np.abs(fed[:, 1] - ref[:, 1])) / LOAD
         print(f"h = {h:g} s: roadQueryX = {x_query:.4f} m, max |hubFz - built-in| = {errors[h]:.3e} of the load")
         assert ref[:, 1].max() - LOAD > 2000.0
     assert errors[2.5e-5] < 1e-3 and errors[1e-4] < 1e-2, errors
-    assert errors[5e-5] * 1.8 < errors[1e-4] and errors[2.5e-5] * 1.8 < errors[5e-5], errors
+    assert errors[5e-5] * 2.5 < errors[1e-4] and errors[2.5e-5] * 2.5 < errors[5e-5], errors
+
+
+FED_BUMP = {"road": 3, "roadHeight": 0.01, "roadFeatureLength": 0.1, "roadStart": 0.3}
+
+
+def bump_height(s):
+    """The (1 - cos) bump of FED_BUMP."""
+    start, length, h = (FED_BUMP[k] for k in ("roadStart", "roadFeatureLength", "roadHeight"))
+    return 0.5 * h * (1.0 - np.cos(2.0 * np.pi * (s - start) / length)) if start <= s <= start + length else 0.0
+
+
+def test_a_smooth_road_fed_by_the_master_is_the_built_in_road_within_1e_3_of_the_load(fmus):
+    """road = 8 at 20 km/h over a (1 - cos) bump 10 mm high and 0.1 m long (the hub force rises
+    by 5.2 kN), against the built-in bump sampled every 5 um, both at the same step. The fed
+    samples are joined by their monotone cubic: measured 3.4e-4, 1.8e-4, 1.6e-4 and 9.4e-5 of the
+    load at h = 2e-4, 1e-4, 9.5e-5 and 5e-5 s. Joined by straight lines they gave 6.3e-3, 5.0e-3,
+    5.7e-4 and 2.1e-4 (the chords' slopes tilt the contact normals; see road/src/sampled.rs).
+    Asserted: below 1e-3 of the load at every step."""
+    t_end = 0.1
+    for h in (2e-4, 1e-4, 9.5e-5, 5e-5):
+        n = int(round(t_end / h))
+        params = footprint({"Omega": 20 / 3.6 / R, **FED_BUMP, "maxStep": h, "roadStep": 5e-6})
+        _, ref = run_inputs(fmus.initialized(params), h, n, {}, FORCES)
+        _, fed = fed_run(fmus, 20, h, t_end, bump_height)
+        error = np.max(np.abs(fed[:, 1] - ref[:, 1])) / LOAD
+        print(f"h = {h:g} s: max |hubFz - built-in| = {error:.3e} of the load, peak {ref[:, 1].max() - LOAD:.0f} N")
+        assert ref[:, 1].max() - LOAD > 5000.0
+        assert error < 1e-3, (h, error)
 
 
 def test_a_fed_road_state_reproduces_the_run_bit_for_bit(fmus):

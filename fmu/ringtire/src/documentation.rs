@@ -52,7 +52,7 @@ two-column table s, z in m, or OpenCRG <code>.crg</code>, of which the ring, bei
 along the reference line averaged over the tyre's <code>width</code>, the reference line taken as
 straight), 8 fed by the master: before each step the master sets <code>roadZ</code> to the road height
 <code>roadQueryX</code> ahead of the wheel centre, and the FMU remembers it as the road passes under the
-footprint (communication steps up to 0.01 s). The road is read and sampled at initialisation only.
+footprint, joining the heights by their monotone cubic (communication steps up to 0.01 s). The road is read and sampled at initialisation only.
 Two sample roads are in <code>resources/</code>: <code>cleat-road.crg</code> (10 x 20 mm cleats at 2 m
 and 7 m) and <code>iso8608-class-b.crg</code> (100 m, class B). Outputs: <code>hubMy</code> (the moment
 of the tyre on the rim about the axle, from the tangential sidewall springs), <code>loadedRadius</code>,

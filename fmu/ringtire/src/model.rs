@@ -124,9 +124,15 @@ struct FedSetup {
 /// the road travelled in this many seconds (the longest communication step of road = 8).
 const FED_MAX_STEP: f64 = 0.01;
 const FED_AHEAD: f64 = 0.05;
+/// The road a step reads beyond its contact zone's ends, m: the contact's nearest-point search
+/// (at most 4 tread layers plus the deflection, about 25 mm) and the ring's vibration, with room.
+/// The query point lies this much farther ahead, so that the road built from the samples serves
+/// about FED_AHEAD / (v h) steps before it is built again.
+const FED_SEARCH: f64 = 0.05;
 /// Most samples of the fed road kept (from behind the contact zone to the query point).
-/// 16384: the road at most 0.4 m long the buffer spans (behind the contact zone to the query
-/// point at 60 km/h) every 25 um, a communication step of 1.5 us at 60 km/h.
+/// 16384: the road the buffer spans (FED_SEARCH behind the contact zone, 0.29 m long for the
+/// default tyre, to the query point: 0.56 m at 60 km/h) every 34 um, a communication step of
+/// 2 us at 60 km/h.
 const MAX_FED_SAMPLES: usize = 16_384;
 
 /// The road fed by the master, remembered as it passes under the footprint: (s, z) samples in
@@ -134,13 +140,18 @@ const MAX_FED_SAMPLES: usize = 16_384;
 #[derive(Clone, Debug, Default, PartialEq)]
 struct FedRoad {
     samples: std::collections::VecDeque<(f64, f64)>,
+    /// The curve through the samples as last built, and the s up to which it is final (the
+    /// third sample from the end: the last interval stays straight until the next sample, the
+    /// one before bends with the last sample's height, which a repeated s may replace). Not
+    /// part of the FMU state: a curve built again from the same samples is the same up to there.
+    built: Option<(Arc<RoadCurve>, f64)>,
 }
 
 impl FedRoad {
     /// The road at the start: level at the stationary height up to the contact zone's front.
     fn level(setup: &FedSetup) -> Self {
         let (rear, front) = setup.reach;
-        Self { samples: [(rear - 1.0, 0.0), (front, 0.0)].into_iter().collect() }
+        Self { samples: [(rear - 1.0, 0.0), (front, 0.0)].into_iter().collect(), built: None }
     }
 
     /// Records the height `z` at `s` (a repeated s replaces its height) and forgets the samples
@@ -174,9 +185,42 @@ impl FedRoad {
         Ok(())
     }
 
+    /// The road through the samples, final up to `needed` (m of s): the curve last built if it
+    /// is, else built again.
+    fn curve_to(&mut self, needed: f64) -> Result<Arc<RoadCurve>, ModelError> {
+        match &self.built {
+            Some((c, end)) if *end >= needed => Ok(c.clone()),
+            _ => {
+                let c = Arc::new(self.curve()?);
+                let n = self.samples.len();
+                let end = if n >= 3 { self.samples[n - 3].0 } else { f64::NEG_INFINITY };
+                self.built = Some((c.clone(), end));
+                Ok(c)
+            }
+        }
+    }
+
+    /// The curve last built, or one built now (not kept).
+    fn current(&self) -> Result<Arc<RoadCurve>, ModelError> {
+        match &self.built {
+            Some((c, _)) => Ok(c.clone()),
+            None => Ok(Arc::new(self.curve()?)),
+        }
+    }
+
+    /// The road through the samples: their monotone cubic, as a polyline
+    /// ([`ringtire_road::sampled`]: the chords' slope error would tilt the contact normal).
     fn curve(&self) -> Result<RoadCurve, ModelError> {
         let (s, z): (Vec<f64>, Vec<f64>) = self.samples.iter().copied().unzip();
-        RoadCurve::tabulated(s, z).map_err(|e| ModelError::error(format!("road = 8: the fed road: {e}")))
+        let (mut ps, mut pz) = (Vec::new(), Vec::new());
+        ringtire_road::sampled::monotone_cubic_polyline(
+            &s,
+            &z,
+            ringtire_road::sampled::CHORD_TOLERANCE,
+            &mut ps,
+            &mut pz,
+        );
+        RoadCurve::tabulated(ps, pz).map_err(|e| ModelError::error(format!("road = 8: the fed road: {e}")))
     }
 }
 
@@ -469,7 +513,7 @@ impl Prepared {
         let fed = fed.then(|| {
             let reach = sys.reach_x();
             let ahead = FED_AHEAD.max(road_speed * FED_MAX_STEP);
-            FedSetup { query_x: reach.1 + ahead, reach, max_step: ahead / road_speed }
+            FedSetup { query_x: reach.1 + ahead + FED_SEARCH, reach, max_step: ahead / road_speed }
         });
         Ok(Prepared {
             sys: System::Footprint(Arc::new(sys)),
@@ -500,9 +544,9 @@ impl Prepared {
     }
 
     /// Gives the footprint the fed road (road = 8; nothing otherwise).
-    fn feed(&self, road: &FedRoad) -> Result<(), ModelError> {
+    fn feed(&self, road: Arc<RoadCurve>) -> Result<(), ModelError> {
         if let (Some(_), System::Footprint(sys)) = (&self.fed, &self.sys) {
-            sys.set_road(Arc::new(road.curve()?)).map_err(error)?;
+            sys.set_road(road).map_err(error)?;
         }
         Ok(())
     }
@@ -560,8 +604,8 @@ impl RingTire {
     /// Publishes the outputs after giving the system this model's fed road (road = 8: after a
     /// restored FMU state the shared system may hold another's).
     fn publish_outputs(&self, v: &mut Store) -> Result<(), ModelError> {
-        if self.integrator.is_some() {
-            self.prepared()?.feed(&self.fed)?;
+        if self.integrator.is_some() && self.prepared()?.fed.is_some() {
+            self.prepared()?.feed(self.fed.current()?)?;
         }
         self.publish_fed_outputs(v)
     }
@@ -666,9 +710,9 @@ impl Model for RingTire {
                 )));
             }
             let s_now = p.road_speed * (t - p.start_time);
-            let keep_from = s_now + f.reach.0 - 0.5 * FED_AHEAD;
+            let keep_from = s_now + f.reach.0 - FED_SEARCH;
             self.fed.record(s_now + f.query_x, v.real(r::ROAD_Z), keep_from)?;
-            p.feed(&self.fed)?;
+            p.feed(self.fed.curve_to(s_now + p.road_speed * h + f.reach.1 + FED_SEARCH)?)?;
         }
         let running = self.integrator.as_mut().ok_or_else(|| ModelError::error("model not initialised"))?;
         let (value, d1) = (inputs(v), given(v, 1));
@@ -782,7 +826,7 @@ impl Model for RingTire {
             let at = r.position();
             let s = r.f64s("the fed road's positions")?;
             let z = r.f64s_exact("the fed road's heights", s.len())?;
-            model.fed = FedRoad { samples: s.into_iter().zip(z).collect() };
+            model.fed = FedRoad { samples: s.into_iter().zip(z).collect(), built: None };
             let count = model.fed.samples.len();
             let expected = if p.fed.is_some() { (2..=MAX_FED_SAMPLES).contains(&count) } else { count == 0 };
             if !expected {
@@ -793,7 +837,7 @@ impl Model for RingTire {
             }
             model.integrator = Some(running);
             if p.fed.is_some() {
-                p.feed(&model.fed)?;
+                p.feed(model.fed.curve_to(f64::NEG_INFINITY)?)?;
             }
             Ok(model)
         })
@@ -827,5 +871,42 @@ mod tests {
         for (name, vr) in RingInputs::NAMES.iter().zip(INPUT_VRS) {
             assert_eq!(DESCRIPTION.variable_by_name(name).map(|v| v.value_reference), Some(vr), "{name}");
         }
+    }
+
+    /// The fed road's curve, built again only when a step needs road beyond its final part,
+    /// is the curve built from all the samples wherever a step reads it: a bump fed every
+    /// 0.5 mm, heights and nearest points compared bit for bit.
+    #[test]
+    fn the_fed_curve_kept_between_builds_is_the_curve_of_all_samples() {
+        let setup = FedSetup { query_x: 0.25, reach: (-0.15, 0.15), max_step: 0.01 };
+        let mut fed = FedRoad::level(&setup);
+        let bump = |s: f64| {
+            if (0.3..0.4).contains(&s) { 0.005 * (1.0 - (std::f64::consts::TAU * (s - 0.3) / 0.1).cos()) } else { 0.0 }
+        };
+        let mut builds = 0;
+        let mut last: Option<Arc<RoadCurve>> = None;
+        for k in 0..1000 {
+            let s_now = k as f64 * 5e-4;
+            fed.record(s_now + setup.query_x, bump(s_now + setup.query_x), s_now + setup.reach.0 - FED_SEARCH).unwrap();
+            let needed = s_now + 5e-4 + setup.reach.1 + FED_SEARCH;
+            let kept = fed.curve_to(needed).unwrap();
+            if last.as_ref().is_none_or(|l| !Arc::ptr_eq(l, &kept)) {
+                builds += 1;
+            }
+            last = Some(kept.clone());
+            let all = fed.curve().unwrap();
+            // From the rear of what is kept to half the search margin ahead of the contact zone
+            // (the searches below reach 4 mm and one sample farther).
+            let (rear, front) = (s_now + setup.reach.0 - FED_SEARCH, needed - 0.5 * FED_SEARCH);
+            for j in 0..200 {
+                let s = rear + (front - rear) * j as f64 / 199.0;
+                assert_eq!(kept.height(s), all.height(s), "step {k}, s = {s}");
+                assert_eq!(kept.closest(s, all.height(s) + 0.004, 0.02), all.closest(s, all.height(s) + 0.004, 0.02));
+            }
+        }
+        // 0.5 m of road: a build at each of the first three steps (while the level start is
+        // among the last three samples), then one every 4.85 cm (the search margin less three
+        // samples): 13, not the 1000 of a build every step.
+        assert!((10..=15).contains(&builds), "{builds} builds");
     }
 }
