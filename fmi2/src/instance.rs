@@ -211,6 +211,8 @@ pub struct Instance<M: Model> {
     store: Store,
     model: M,
     dirty: bool,
+    /// Whether the model's state changed since [`Model::DEFERRED_OUTPUTS`] were last written.
+    deferred_stale: bool,
     terminated: bool,
     backup: NumericBackup,
     snapshots: HashMap<usize, Box<Snapshot<M>>>,
@@ -279,6 +281,7 @@ impl<M: Model> Instance<M> {
             store: Store::new(desc),
             model: M::new(),
             dirty: true,
+            deferred_stale: true,
             terminated: false,
             backup: NumericBackup::default(),
             snapshots: HashMap::new(),
@@ -384,6 +387,24 @@ impl<M: Model> Instance<M> {
         match r {
             Ok(()) => {
                 self.dirty = false;
+                self.deferred_stale = true;
+                Ok(Self::ok_or_warning(warned))
+            }
+            Err(e) => Err(self.model_failed(f, e, false)),
+        }
+    }
+
+    /// Writes the model's deferred outputs if its state changed since they were written.
+    fn settle_deferred(&mut self, f: Func) -> Result<Status, Status> {
+        if !self.deferred_stale || M::DEFERRED_OUTPUTS.is_empty() {
+            return Ok(Status::Ok);
+        }
+        let mut ctx = Context::new(&self.logger, &self.name, self.resource_location.as_deref(), self.time);
+        let r = self.model.deferred_outputs(&mut self.store, &mut ctx);
+        let warned = ctx.warned();
+        match r {
+            Ok(()) => {
+                self.deferred_stale = false;
                 Ok(Self::ok_or_warning(warned))
             }
             Err(e) => Err(self.model_failed(f, e, false)),
@@ -461,6 +482,7 @@ impl<M: Model> Instance<M> {
         let mut ctx = Context::new(&self.logger, &self.name, self.resource_location.as_deref(), self.time);
         let r = self.model.exit_initialization_mode(&mut self.store, &mut ctx);
         let warned = ctx.warned();
+        self.deferred_stale = true;
         match r {
             Ok(()) => {
                 self.dirty = false;
@@ -483,6 +505,7 @@ impl<M: Model> Instance<M> {
     pub fn reset(&mut self) -> Status {
         guard!(self, Func::Reset);
         self.model = M::new();
+        self.deferred_stale = true;
         self.store.reset_to_start_values();
         self.store.set_time(0.0);
         self.time = 0.0;
@@ -532,10 +555,17 @@ impl<M: Model> Instance<M> {
         if let Some(vr) = vrs.iter().find(|vr| self.store.slot(base, **vr).is_none()) {
             return self.unknown_vr(f, base, *vr);
         }
-        let status = match self.refresh(f) {
+        let mut status = match self.refresh(f) {
             Ok(s) => s,
             Err(s) => return s,
         };
+        if base == BaseType::Real && self.deferred_stale && vrs.iter().any(|vr| M::DEFERRED_OUTPUTS.contains(vr)) {
+            match self.settle_deferred(f) {
+                Ok(Status::Ok) => {}
+                Ok(s) => status = s,
+                Err(s) => return s,
+            }
+        }
         for (i, vr) in vrs.iter().enumerate().take(out.len()) {
             let slot = self.store.slot(base, *vr).expect("checked above");
             out.set(i, read(&self.store, slot));
@@ -786,6 +816,7 @@ impl<M: Model> Instance<M> {
                 self.store.set_time(end);
                 self.store.clear_derivatives();
                 self.dirty = false;
+                self.deferred_stale = true;
                 Self::ok_or_warning(warned)
             }
             Err(e) => {
@@ -1089,8 +1120,14 @@ impl<M: Model> Instance<M> {
             return s;
         }
         let slot = arg!(self, FN, slot, "FMUstate");
+        // The snapshot's store is complete: a restored state has its deferred outputs.
+        let status = match self.settle_deferred(FN) {
+            Ok(s) => s,
+            Err(s) => return s,
+        };
         let snap = self.snapshot();
-        self.store_snapshot(FN, slot, snap)
+        let stored = self.store_snapshot(FN, slot, snap);
+        if stored == Status::Ok { status } else { stored }
     }
 
     /// `fmi2SetFMUstate`: restores everything, including the FMI state the snapshot was taken
@@ -1116,6 +1153,7 @@ impl<M: Model> Instance<M> {
         self.terminated = *terminated;
         self.store.clone_from(store);
         self.model.clone_from(model);
+        self.deferred_stale = false;
         Status::Ok
     }
 
@@ -1534,6 +1572,105 @@ mod tests {
         assert_eq!(i.set_real(Some(&[]), Some(&[])), Status::Ok);
         assert_eq!(i.get_real(None, o(&mut [0.0])), Status::Error);
         assert_eq!(last(&log), "fmi2GetReal: argument vr[] must not be NULL or misaligned");
+    }
+
+    // A counter n (n' = 1 per step) with a deferred output sq = n^2 whose computations are
+    // counted, for the deferred-output protocol.
+    static SQ_VARS: &[ScalarVariable] = &[
+        ScalarVariable::real("n", 0, C::Output, V::Continuous).depends_on(&[]),
+        ScalarVariable::real("sq", 1, C::Output, V::Continuous).depends_on(&[]),
+    ];
+    static SQ_DESC: ModelDescription = ModelDescription::new("Sq", "Sq", SQ_VARS);
+
+    #[derive(Clone, Debug)]
+    struct Sq {
+        n: f64,
+        computed: std::sync::Arc<std::sync::atomic::AtomicU32>,
+    }
+
+    impl Model for Sq {
+        const DEFERRED_OUTPUTS: &'static [u32] = &[1];
+        fn description() -> &'static ModelDescription {
+            &SQ_DESC
+        }
+        fn new() -> Self {
+            Sq { n: 0.0, computed: Default::default() }
+        }
+        fn exit_initialization_mode(&mut self, v: &mut Store, _: &mut Context<'_>) -> Result<(), ModelError> {
+            v.set_real(0, self.n);
+            Ok(())
+        }
+        fn update_outputs(&mut self, v: &mut Store, _: &mut Context<'_>) -> Result<(), ModelError> {
+            v.set_real(0, self.n);
+            Ok(())
+        }
+        fn do_step(&mut self, v: &mut Store, _: f64, _: f64, _: &mut Context<'_>) -> Result<(), ModelError> {
+            self.n += 1.0;
+            v.set_real(0, self.n);
+            Ok(())
+        }
+        fn deferred_outputs(&self, v: &mut Store, _: &mut Context<'_>) -> Result<(), ModelError> {
+            self.computed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            v.set_real(1, self.n * self.n);
+            Ok(())
+        }
+        fn save_state(&self, out: &mut Vec<u8>) {
+            out.extend_from_slice(&self.n.to_le_bytes());
+        }
+        fn restore_state(_: &Store, b: &[u8], _: &mut Context<'_>) -> Result<Self, ModelError> {
+            Ok(Sq {
+                n: f64::from_le_bytes(b.try_into().map_err(|_| ModelError::error("bad payload"))?),
+                computed: Default::default(),
+            })
+        }
+    }
+
+    #[test]
+    fn deferred_outputs_are_computed_when_read_once_per_state_and_kept_in_fmu_states() {
+        let mut i = Instance::<Sq>::instantiate(
+            InstantiateArgs {
+                name: Some("sq".into()),
+                fmu_type: fmi2CoSimulation,
+                guid: Some(SQ_DESC.guid()),
+                resource_location: None,
+                logging_on: false,
+            },
+            None,
+        )
+        .expect("instantiate");
+        let computed = std::sync::Arc::clone(&i.model.computed);
+        let computed = move || computed.load(std::sync::atomic::Ordering::Relaxed);
+        assert_eq!(i.setup_experiment(None, 0.0, None), Status::Ok);
+        assert_eq!(i.enter_initialization_mode(), Status::Ok);
+        assert_eq!(i.exit_initialization_mode(), Status::Ok);
+        let get = |i: &mut Instance<Sq>, vr: u32| {
+            let mut out = [0.0];
+            assert_eq!(i.get_real(Some(&[vr]), o(&mut out)), Status::Ok);
+            out[0]
+        };
+        // Steps that nobody reads sq after compute nothing; reading n alone computes nothing.
+        for k in 0..5 {
+            assert_eq!(i.do_step(f64::from(k), 1.0), Status::Ok);
+            assert_eq!(get(&mut i, 0), f64::from(k + 1));
+        }
+        assert_eq!(computed(), 0);
+        // Read: computed once for this state, however often it is read.
+        assert_eq!(get(&mut i, 1), 25.0);
+        assert_eq!(get(&mut i, 1), 25.0);
+        assert_eq!(computed(), 1);
+        assert_eq!(i.do_step(5.0, 1.0), Status::Ok);
+        assert_eq!(get(&mut i, 1), 36.0);
+        assert_eq!(computed(), 2);
+        // An FMU state taken after unread steps holds the value of its own state.
+        assert_eq!(i.do_step(6.0, 1.0), Status::Ok);
+        let mut slot: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(i.get_fmu_state(Some(&mut slot)), Status::Ok);
+        assert_eq!(computed(), 3, "computed for the snapshot");
+        assert_eq!(i.do_step(7.0, 1.0), Status::Ok);
+        assert_eq!(get(&mut i, 1), 64.0);
+        assert_eq!(i.set_fmu_state(slot), Status::Ok);
+        assert_eq!(get(&mut i, 1), 49.0, "the restored state's value");
+        assert_eq!(i.free_fmu_state(Some(&mut slot)), Status::Ok);
     }
 
     #[test]

@@ -50,6 +50,19 @@ pub trait Model: Clone + Send + 'static {
     /// (the store being restored along with it).
     fn restore_state(vars: &Store, bytes: &[u8], ctx: &mut Context<'_>) -> Result<Self, ModelError>;
 
+    /// Real outputs computed only when an importer reads one of them (costly ones that most
+    /// importers never read): their value references. [`Model::do_step`] and the other calls
+    /// need not write them; the layer calls [`Model::deferred_outputs`] before a get that reads
+    /// one of them after the model's state changed, and before an FMU state is taken (so that
+    /// its store is complete).
+    const DEFERRED_OUTPUTS: &'static [u32] = &[];
+
+    /// Writes the [`Model::DEFERRED_OUTPUTS`] into `vars` for the model's current state.
+    fn deferred_outputs(&self, vars: &mut Store, ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        let _ = (vars, ctx);
+        Ok(())
+    }
+
     /// `fmi2GetRealOutputDerivatives` for one output `vr` and an order in
     /// [1, `maxOutputDerivativeOrder`] (the layer checks both): the time derivative at the
     /// current time, with the outputs up to date. The default refuses.

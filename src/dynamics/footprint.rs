@@ -549,7 +549,12 @@ impl LinearSystem for FootprintRing {
     }
 
     fn outputs(&self, st: &IntegratorState<RingInputs>) -> FootprintOutputs {
-        let mut ring = self.ring.outputs(st);
+        let o = self.outputs_lean(st);
+        FootprintOutputs { ring: RingOutputs { energy: self.ring.energy(&st.u, &st.v, &st.inputs), ..o.ring }, ..o }
+    }
+
+    fn outputs_lean(&self, st: &IntegratorState<RingInputs>) -> FootprintOutputs {
+        let mut ring = self.ring.outputs_lean(st);
         let contacts = self.contacts(st.time, &st.u, &st.v);
         let g = &self.state.geometry;
         let contact_force = footprint::total_force(g, &contacts);

@@ -289,6 +289,11 @@ impl<S: LinearSystem> Integrator<S> {
         self.sys.outputs(&self.state)
     }
 
+    /// The outputs without the costly ones ([`LinearSystem::outputs_lean`]).
+    pub fn outputs_lean(&self) -> S::Outputs {
+        self.sys.outputs_lean(&self.state)
+    }
+
     /// The inputs change at the current time, from the values in effect to `inputs` (an input
     /// set at a communication point, FMI Co-Simulation): the displacements are continuous, the
     /// velocities jump by the impulse of the rate forces, M^-1 B delta (dampers whose far ends

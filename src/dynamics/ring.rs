@@ -499,6 +499,10 @@ impl LinearSystem for LinearRing {
     }
 
     fn outputs(&self, st: &IntegratorState<RingInputs>) -> RingOutputs {
+        RingOutputs { energy: self.energy(&st.u, &st.v, &st.inputs), ..self.outputs_lean(st) }
+    }
+
+    fn outputs_lean(&self, st: &IntegratorState<RingInputs>) -> RingOutputs {
         let (u, v) = (&st.u[..], &st.v[..]);
         let bk = self.rayleigh.beta_k;
         let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
@@ -520,7 +524,7 @@ impl LinearSystem for LinearRing {
             base_u: q[0] + u[0],
             base_w: q[1] + u[1],
             hub_my: self.hub_my_static + dot(&self.g_my, u) + bk * dot(&self.g_my, v),
-            energy: self.energy(u, v, &st.inputs),
+            energy: f64::NAN,
             contact_force,
         }
     }

@@ -143,6 +143,11 @@ pub trait LinearSystem: Send + Sync + 'static {
     }
     /// Outputs for a state.
     fn outputs(&self, state: &IntegratorState<Self::Inputs>) -> Self::Outputs;
+    /// The same without those that cost as much as a step (the ring's vibration energy, NaN
+    /// here), for a caller that computes them only when they are wanted (the FMU).
+    fn outputs_lean(&self, state: &IntegratorState<Self::Inputs>) -> Self::Outputs {
+        self.outputs(state)
+    }
     /// Forces that depend non-linearly on the state at the end of a step (the footprint contact),
     /// solved together with the step. On entry `a` is the new acceleration without them,
     /// A a = rhs with A the cached factorisation `factor` of the effective matrix; on exit it

@@ -45,7 +45,7 @@ impl Running {
     fn outputs(&self, p: &Prepared) -> Outputs {
         match self {
             Running::Point(it) => {
-                let o = it.outputs();
+                let o = it.outputs_lean();
                 let st = it.state();
                 // The base node's ring fibre is R + u below the stationary wheel centre.
                 let loaded_radius = st.inputs.hub_z + p.free_radius + o.base_u;
@@ -58,7 +58,7 @@ impl Running {
                 }
             }
             Running::Footprint(it) => {
-                let o = it.outputs();
+                let o = it.outputs_lean();
                 let (st, sys) = (it.state(), it.system());
                 let loaded_radius = sys.loaded_radius(st.time, &st.inputs);
                 Outputs {
@@ -324,7 +324,6 @@ fn publish(out: &Outputs, v: &mut Store) {
     v.set_real(r::HUB_MY, o.hub_my);
     v.set_real(r::BASE_U, o.base_u);
     v.set_real(r::BASE_W, o.base_w);
-    v.set_real(r::ENERGY, o.energy);
     v.set_real(r::CONTACT_FORCE, o.contact_force);
     v.set_real(r::LOADED_RADIUS, out.loaded_radius);
     v.set_real(r::DEFLECTION, out.deflection);
@@ -642,6 +641,9 @@ const AMPLITUDE_WARNING: f64 = 0.05;
 
 impl Model for RingTire {
     const STATE_VERSION: u32 = PAYLOAD_VERSION;
+    /// The vibration energy costs a product with K, as much as a third of a step at N = 128
+    /// (callgrind): computed only when read.
+    const DEFERRED_OUTPUTS: &'static [u32] = &[r::ENERGY];
 
     fn description() -> &'static ModelDescription {
         &DESCRIPTION
@@ -784,6 +786,17 @@ impl Model for RingTire {
                 "no derivative for output vr {vr}: RingTire gives first derivatives of hubFx, hubFz, baseU and baseW"
             ))),
         }
+    }
+
+    fn deferred_outputs(&self, v: &mut Store, _ctx: &mut Context<'_>) -> Result<(), ModelError> {
+        if let Some(running) = &self.integrator {
+            let energy = each!(running, it => {
+                let st = it.state();
+                it.system().ring().energy(&st.u, &st.v, &st.inputs)
+            });
+            v.set_real(r::ENERGY, energy);
+        }
+        Ok(())
     }
 
     fn save_state(&self, out: &mut Vec<u8>) {
