@@ -186,14 +186,8 @@ impl RoadCurve {
             }
             let mut k = first;
             while k < n && (k == first || self.s[k] <= s + r) {
-                if k + 1 < n {
-                    let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
-                    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-                    let len2 = dx * dx + dz * dz;
-                    let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                    if t > 0.0 && t < 1.0 {
-                        consider([a[0] + t * dx, a[1] + t * dz], false);
-                    }
+                if let Some(c) = self.foot(k, s, z) {
+                    consider(c, false);
                 }
                 consider([self.s[k], self.z[k]], self.corner[k]);
                 k += 1;
@@ -232,14 +226,8 @@ impl RoadCurve {
                         continue;
                     }
                 }
-                if k + 1 < n {
-                    let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
-                    let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-                    let len2 = dx * dx + dz * dz;
-                    let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                    if t > 0.0 && t < 1.0 {
-                        consider([a[0] + t * dx, a[1] + t * dz], false, &mut limit2);
-                    }
+                if let Some(c) = self.foot(k, s, z) {
+                    consider(c, false, &mut limit2);
                 }
                 consider([self.s[k], self.z[k]], self.corner[k], &mut limit2);
                 k += 1;
@@ -260,6 +248,20 @@ impl RoadCurve {
         };
         let distance = if below { -d } else { d };
         Some(ClosestPoint { distance, point: c, normal, at_vertex: at_vertex && d > 0.0 })
+    }
+
+    /// The foot of the perpendicular from (s, z) on segment k (vertices k, k + 1) if it lies
+    /// inside it (not at an end; none for the last vertex).
+    #[inline(always)]
+    fn foot(&self, k: usize, s: f64, z: f64) -> Option<[f64; 2]> {
+        if k + 1 >= self.s.len() {
+            return None;
+        }
+        let (a, b) = ([self.s[k], self.z[k]], [self.s[k + 1], self.z[k + 1]]);
+        let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
+        let len2 = dx * dx + dz * dz;
+        let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        (t > 0.0 && t < 1.0).then(|| [a[0] + t * dx, a[1] + t * dz])
     }
 
     /// Whether the polyline turns at vertex k (the end vertices turn from the level
@@ -316,14 +318,8 @@ mod tests {
             consider([s, road.z[n - 1]], false);
         }
         for k in 0..n {
-            if k + 1 < n {
-                let (a, b) = ([road.s[k], road.z[k]], [road.s[k + 1], road.z[k + 1]]);
-                let (dx, dz) = (b[0] - a[0], b[1] - a[1]);
-                let len2 = dx * dx + dz * dz;
-                let t = if len2 > 0.0 { (((s - a[0]) * dx + (z - a[1]) * dz) / len2).clamp(0.0, 1.0) } else { 0.0 };
-                if t > 0.0 && t < 1.0 {
-                    consider([a[0] + t * dx, a[1] + t * dz], false);
-                }
+            if let Some(c) = road.foot(k, s, z) {
+                consider(c, false);
             }
             consider([road.s[k], road.z[k]], road.corner[k]);
         }
