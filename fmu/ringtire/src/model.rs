@@ -137,7 +137,7 @@ const MAX_FED_SAMPLES: usize = 16_384;
 
 /// The road fed by the master, remembered as it passes under the footprint: (s, z) samples in
 /// m, s increasing, from behind the contact zone to the last query point.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 struct FedRoad {
     samples: std::collections::VecDeque<(f64, f64)>,
     /// The curve through the samples as last built, and the s up to which it is final (the
