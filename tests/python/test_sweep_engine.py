@@ -144,7 +144,10 @@ def test_a_scheduler_and_two_workers_give_the_local_table_even_when_one_is_kille
 
 
 def test_an_interrupted_sweep_completes_with_resume_running_only_the_missing_runs(tmp_path):
-    spec_path = write_spec(tmp_path, duration=0.1)
+    # 0.5 s per run: the sweep is interrupted at its third chunk of 32, measured 5.0 s before
+    # its last one. With 0.1 s runs that was 1.2 s, and once a loaded machine let the sweep
+    # finish before the interrupt arrived.
+    spec_path = write_spec(tmp_path, duration=0.5)
     out = tmp_path / "results"
     cli = subprocess.Popen([str(VENV_BIN / "ringtire-sweep"), "run", str(spec_path), "--out", str(out),
                             "--workers", "2", "--chunk", "2"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
@@ -169,7 +172,7 @@ def test_an_interrupted_sweep_completes_with_resume_running_only_the_missing_run
     assert table.column("run").to_pylist() == list(range(RUNS))
     assert set(table.column("status").to_pylist()) == {"ok"}
     # The folder's results came from that spec: another one (a longer duration) is refused.
-    changed = load(write_spec(tmp_path, duration=0.2))
+    changed = load(write_spec(tmp_path, duration=1.0))
     with pytest.raises(FileExistsError, match="another spec than"):
         engine.sweep(changed, out, resume=True, workers=1, report=lambda line: None)
 
