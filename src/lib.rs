@@ -16,6 +16,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod error;
 pub mod ring;
+pub mod simd;
 pub mod sparse;
 
 pub use error::{Error, Result};

@@ -343,6 +343,30 @@ fn an_input_outside_the_linear_range_is_refused() {
     assert_eq!(it.state(), &before);
 }
 
+/// The FMU's amplitude check computes the largest deformation only when its bound
+/// (max |u| + |hubX| + |hubZ|) exceeds half the warning range: the bound must hold, with the
+/// wheel centre moving (the translation fields then enter the deformation) and without.
+#[test]
+fn the_deformation_bound_bounds_the_deformation() {
+    let sys = system(RingParams::paper_load_case(), LIGHT);
+    let mut it = Integrator::new(sys.clone(), Method::default(), 1e-4, zero(), 0.0).unwrap();
+    let mut tightest = f64::INFINITY;
+    for k in 0..200 {
+        let t = k as f64 * 1e-4;
+        let hub = 1e-3 * (2.0 * PI * 40.0 * t).sin();
+        let inputs =
+            RingInputs { base_fz: 500.0 * (2.0 * PI * 90.0 * t).cos(), hub_x: 0.3 * hub, hub_z: hub, ..zero() };
+        it.advance(1e-4, &inputs).unwrap();
+        let st = it.state();
+        let (exact, _) = sys.deformation(&st.u, &st.inputs, false);
+        let bound = sys.deformation_bound(&st.u, &st.inputs);
+        assert!(exact > 0.0 && bound >= exact, "step {k}: bound {bound:e} < deformation {exact:e}");
+        tightest = tightest.min(bound / exact);
+    }
+    // Not a vacuous bound: within a factor of a few of the deformation somewhere on the run.
+    assert!(tightest < 10.0, "the bound is {tightest} times the deformation at best");
+}
+
 #[test]
 fn bad_settings_are_errors_not_nan_states() {
     let sys = system(RingParams::paper_load_case(), LIGHT);

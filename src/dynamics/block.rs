@@ -9,6 +9,10 @@
 //! positive definite and dominated by the mass term). Every factorisation is checked by a
 //! residual test and rejected if inaccurate, so that the caller can fall back to faer's general
 //! sparse LU.
+//!
+//! The products and the solve keep each block by columns, padded to four lanes: with AVX2 and
+//! FMA (chosen when the process runs) a block-vector product is three fused multiply-adds of
+//! 256-bit columns (`mod v3`); elsewhere the scalar kernels do the same operations.
 
 use crate::error::{Error, Result};
 use crate::sparse::{BlockCyclic, CscMat, DOF};
@@ -86,17 +90,33 @@ fn invert(b: &Block) -> Option<Block> {
     Some(inv)
 }
 
+/// A 3x3 block by columns, each padded to four lanes (the fourth zero): one 256-bit register per
+/// column, so that a block-vector product is three fused multiply-adds of whole columns.
+type Columns = [[f64; 4]; DOF];
+
+fn columns(b: &Block) -> Columns {
+    std::array::from_fn(|c| [b[0][c], b[1][c], b[2][c], 0.0])
+}
+
+/// b x for a block by columns, row by row in the order of [`mul_vec`] (the same roundings).
+#[inline]
+fn mul_vec_columns(b: &Columns, x: &[f64; DOF]) -> [f64; DOF] {
+    std::array::from_fn(|r| b[0][r] * x[0] + b[1][r] * x[1] + b[2][r] * x[2])
+}
+
 /// A block-cyclic-tridiagonal matrix: block row i holds A(i, i-1), A(i, i), A(i, i+1).
 #[derive(Clone, Debug)]
 pub struct BlockCyclicMat {
     rows: Vec<[Block; 3]>,
+    /// The same blocks by columns (for the products).
+    cols: Vec<[Columns; 3]>,
 }
 
 impl BlockCyclicMat {
     /// Copies a matrix on the ring's pattern into dense blocks.
     pub fn from_csc(layout: &BlockCyclic, a: &CscMat<f64>) -> Self {
         let n = layout.nodes;
-        let rows = (0..n)
+        let rows: Vec<[Block; 3]> = (0..n)
             .map(|i| {
                 let mut blocks = [ZERO; 3];
                 for (o, blk) in blocks.iter_mut().enumerate() {
@@ -111,7 +131,8 @@ impl BlockCyclicMat {
                 blocks
             })
             .collect();
-        Self { rows }
+        let cols = rows.iter().map(|r| r.each_ref().map(columns)).collect();
+        Self { rows, cols }
     }
 
     pub fn nodes(&self) -> usize {
@@ -120,98 +141,82 @@ impl BlockCyclicMat {
 
     /// y += s A x.
     pub fn mul_add_vec(&self, s: f64, x: &[f64], y: &mut [f64]) {
+        self.check_lengths(x, y);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return v3::mul_add(simd, s, self, x, None, y);
+        }
         let (xs, _) = x.as_chunks::<DOF>();
-        self.mul_add_with(s, |j| xs[j], y);
+        self.mul_add_scalar(s, y, |i, o, j| mul_vec(&self.rows[i][o], &xs[j]));
     }
 
-    /// y += s A (x + t v), without forming x + t v.
-    pub fn mul_add_vec_sum(&self, s: f64, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
-        let (xs, _) = x.as_chunks::<DOF>();
-        let (vs, _) = v.as_chunks::<DOF>();
-        assert_eq!(vs.len(), self.rows.len(), "vector length must be 3 N");
-        self.mul_add_with(s, |j| std::array::from_fn(|k| xs[j][k] + t * vs[j][k]), y);
+    /// y += s (A x + B v), in one pass over the rows (the internal forces K u + C v).
+    pub fn mul_add_pair(s: f64, a: &Self, x: &[f64], b: &Self, v: &[f64], y: &mut [f64]) {
+        a.check_lengths(x, y);
+        b.check_lengths(v, y);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return v3::mul_add(simd, s, a, x, Some((b, v)), y);
+        }
+        Self::mul_add_pair_scalar(s, a, x, b, v, y);
     }
 
-    /// y += s A x with node j's part of x given by `x(j)` (called once per node).
+    /// [`BlockCyclicMat::mul_add_pair`] without SIMD (the fallback on other processors).
+    pub(crate) fn mul_add_pair_scalar(s: f64, a: &Self, x: &[f64], b: &Self, v: &[f64], y: &mut [f64]) {
+        a.check_lengths(x, y);
+        b.check_lengths(v, y);
+        let ((xs, _), (vs, _)) = (x.as_chunks::<DOF>(), v.as_chunks::<DOF>());
+        a.mul_add_scalar(s, y, |i, o, j| {
+            let (p, q) = (mul_vec(&a.rows[i][o], &xs[j]), mul_vec(&b.rows[i][o], &vs[j]));
+            [p[0] + q[0], p[1] + q[1], p[2] + q[2]]
+        });
+    }
+
+    fn check_lengths(&self, x: &[f64], y: &[f64]) {
+        let n = self.rows.len();
+        assert!(x.len() == DOF * n && y.len() == DOF * n && n >= 2, "vector length must be 3 N");
+    }
+
+    /// y += s sum_o p(i, o, j), the products of row i's block o with node j's part of the
+    /// vectors (j = i - 1, i, i + 1 cyclically).
     #[inline]
-    fn mul_add_with(&self, s: f64, x: impl Fn(usize) -> [f64; DOF], y: &mut [f64]) {
+    fn mul_add_scalar(&self, s: f64, y: &mut [f64], p: impl Fn(usize, usize, usize) -> [f64; DOF]) {
         let n = self.rows.len();
         let (ys, _) = y.as_chunks_mut::<DOF>();
-        assert!(ys.len() == n && n >= 2, "vector length must be 3 N");
-        let first = x(0);
-        let (mut prev, mut cur) = (x(n - 1), first);
-        for (i, (row, yi)) in self.rows.iter().zip(ys.iter_mut()).enumerate() {
-            let next = if i + 1 < n { x(i + 1) } else { first };
-            let (a, b, c) = (mul_vec(&row[0], &prev), mul_vec(&row[1], &cur), mul_vec(&row[2], &next));
+        for (i, yi) in ys.iter_mut().enumerate() {
+            let (prev, next) = (if i == 0 { n - 1 } else { i - 1 }, if i + 1 < n { i + 1 } else { 0 });
+            let (a, b, c) = (p(i, 0, prev), p(i, 1, i), p(i, 2, next));
             for k in 0..DOF {
                 yi[k] += s * (a[k] + b[k] + c[k]);
             }
-            (prev, cur) = (cur, next);
         }
     }
 }
 
-/// The in-plane part of a block (radial and tangential rows and columns) and its rotation entry.
-type Planar = ([[f64; 2]; 2], f64);
-
-/// A block-cyclic-tridiagonal matrix whose blocks couple the in-plane unknowns (u, w) only with
-/// each other and the rotation alpha only with itself: the structure of the gyroscopic matrix
-/// (75)-(76). Five of each block's nine entries, so its product costs about half a dense one.
+/// The factors of one node k < N - 1 (see [`BlockCyclicLu`]), by columns.
 #[derive(Clone, Debug)]
-pub struct PlanarBlockCyclicMat {
-    rows: Vec<[Planar; 3]>,
-}
-
-impl PlanarBlockCyclicMat {
-    /// The matrix `a`, or `None` if one of its blocks couples in-plane and rotation unknowns.
-    pub fn from_blocks(a: &BlockCyclicMat) -> Option<Self> {
-        let planar = |b: &Block| -> Option<Planar> {
-            (b[0][2] == 0.0 && b[1][2] == 0.0 && b[2][0] == 0.0 && b[2][1] == 0.0)
-                .then_some(([[b[0][0], b[0][1]], [b[1][0], b[1][1]]], b[2][2]))
-        };
-        let rows = a
-            .rows
-            .iter()
-            .map(|r| Some([planar(&r[0])?, planar(&r[1])?, planar(&r[2])?]))
-            .collect::<Option<Vec<_>>>()?;
-        Some(Self { rows })
-    }
-
-    /// y += s A x.
-    pub fn mul_add_vec(&self, s: f64, x: &[f64], y: &mut [f64]) {
-        let n = self.rows.len();
-        let (xs, _) = x.as_chunks::<DOF>();
-        let (ys, _) = y.as_chunks_mut::<DOF>();
-        assert!(xs.len() == n && ys.len() == n && n >= 2, "vector length must be 3 N");
-        let product = |(b, alpha): &Planar, x: &[f64; DOF]| {
-            [b[0][0] * x[0] + b[0][1] * x[1], b[1][0] * x[0] + b[1][1] * x[1], alpha * x[2]]
-        };
-        let (mut prev, mut cur) = (&xs[n - 1], &xs[0]);
-        for (i, (row, yi)) in self.rows.iter().zip(ys.iter_mut()).enumerate() {
-            let next = &xs[if i + 1 < n { i + 1 } else { 0 }];
-            let (a, b, c) = (product(&row[0], prev), product(&row[1], cur), product(&row[2], next));
-            for k in 0..DOF {
-                yi[k] += s * (a[k] + b[k] + c[k]);
-            }
-            (prev, cur) = (cur, next);
-        }
-    }
+struct NodeFactors {
+    /// The multiplier of the sub-diagonal, L_k = A(k, k-1) D'_{k-1}^-1 (zero for k = 0).
+    l: Columns,
+    /// The border row's multiplier G_k = F_k D'_k^-1.
+    g: Columns,
+    /// The border column scaled by the pivot, D'_k^-1 E_k (E_k: row k, last column).
+    de: Columns,
+    /// The super-diagonal block scaled by the pivot, D'_k^-1 A(k, k+1) (zero for k = N - 2,
+    /// whose is in E).
+    dc: Columns,
+    /// The inverse of the pivot block D'_k.
+    dinv: Columns,
 }
 
 /// LU factors of a block-cyclic-tridiagonal matrix (see the module documentation).
 #[derive(Clone, Debug)]
 pub struct BlockCyclicLu {
     n: usize,
-    /// Inverses of the pivot blocks D'_k.
-    dinv: Vec<Block>,
-    /// Multipliers of the sub-diagonal, L_k = A(k, k-1) D'_{k-1}^-1 (k = 1..N-2).
-    l: Vec<Block>,
-    /// Super-diagonal blocks A(k, k+1) (k = 0..N-3).
-    c: Vec<Block>,
-    /// Border column: rows k = 0..N-2, last column.
-    e: Vec<Block>,
-    /// Border row multipliers G_k = F_k D'_k^-1 (k = 0..N-2).
-    g: Vec<Block>,
+    /// Nodes 0..N-2.
+    nodes: Vec<NodeFactors>,
+    /// The inverse of the last pivot block D'_{N-1}.
+    dinv_last: Columns,
 }
 
 impl BlockCyclicLu {
@@ -259,7 +264,16 @@ impl BlockCyclicLu {
             dinv.push(di);
         }
         dinv.push(invert(&d_last).ok_or_else(|| singular(last))?);
-        let lu = Self { n, dinv, l, c, e, g };
+        let nodes = (0..last)
+            .map(|k| NodeFactors {
+                l: columns(&l[k]),
+                g: columns(&g[k]),
+                de: columns(&mul(&dinv[k], &e[k])),
+                dc: columns(&mul(&dinv[k], &c[k])),
+                dinv: columns(&dinv[k]),
+            })
+            .collect();
+        let lu = Self { n, nodes, dinv_last: columns(&dinv[last]) };
         lu.check(a)?;
         Ok(lu)
     }
@@ -287,45 +301,252 @@ impl BlockCyclicLu {
 
     /// Solves A x = b in place.
     pub fn solve_in_place(&self, x: &mut [f64]) {
-        let n = self.n;
-        let last = n - 1;
+        assert_eq!(x.len(), DOF * self.n, "vector length must be 3 N");
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return v3::solve(simd, self, x);
+        }
+        self.solve_in_place_scalar(x);
+    }
+
+    /// [`BlockCyclicLu::solve_in_place`] without SIMD (the fallback on other processors).
+    pub(crate) fn solve_in_place_scalar(&self, x: &mut [f64]) {
+        let last = self.n - 1;
         let (xs, _) = x.as_chunks_mut::<DOF>();
-        assert_eq!(xs.len(), n, "vector length must be 3 N");
+        assert_eq!(xs.len(), self.n, "vector length must be 3 N");
         let (head, tail) = xs.split_at_mut(last);
-        let (l, g, c, e, dinv) =
-            (&self.l[..last], &self.g[..last], &self.c[..last], &self.e[..last], &self.dinv[..last]);
         let mut y_last = tail[0];
-        // Forward: y_k = b_k - L_k y_{k-1}; y_{N-1} = b_{N-1} - sum_k G_k y_k.
+        // Forward: y_k = b_k - L_k y_{k-1}; y_{N-1} = b_{N-1} - sum_k G_k y_k; z_k = D'_k^-1 y_k
+        // into x_k.
         let mut prev = [0.0; DOF];
-        for (k, yk) in head.iter_mut().enumerate() {
+        for (k, (xk, f)) in head.iter_mut().zip(&self.nodes).enumerate() {
+            let mut y = *xk;
             if k > 0 {
-                let t = mul_vec(&l[k], &prev);
+                let t = mul_vec_columns(&f.l, &prev);
                 for i in 0..DOF {
-                    yk[i] -= t[i];
+                    y[i] -= t[i];
                 }
             }
-            let t = mul_vec(&g[k], yk);
+            let t = mul_vec_columns(&f.g, &y);
             for i in 0..DOF {
                 y_last[i] -= t[i];
             }
-            prev = *yk;
+            *xk = mul_vec_columns(&f.dinv, &y);
+            prev = y;
         }
-        // Backward: x_{N-1} = D'^-1 y_{N-1}; x_k = D'_k^-1 (y_k - A(k,k+1) x_{k+1} - E_k x_{N-1}).
-        let x_last = mul_vec(&self.dinv[last], &y_last);
+        // Backward: x_{N-1} = D'^-1 y_{N-1}; x_k = z_k - (D'^-1 A(k,k+1)) x_{k+1} - (D'^-1 E_k) x_{N-1}.
+        let x_last = mul_vec_columns(&self.dinv_last, &y_last);
         tail[0] = x_last;
         let mut next = x_last;
-        for (k, yk) in head.iter_mut().enumerate().rev() {
-            let te = mul_vec(&e[k], &x_last);
-            let mut r = [yk[0] - te[0], yk[1] - te[1], yk[2] - te[2]];
+        for (k, (xk, f)) in head.iter_mut().zip(&self.nodes).enumerate().rev() {
+            let te = mul_vec_columns(&f.de, &x_last);
+            let mut r = [xk[0] - te[0], xk[1] - te[1], xk[2] - te[2]];
             if k + 1 < last {
-                let tc = mul_vec(&c[k], &next);
+                let tc = mul_vec_columns(&f.dc, &next);
                 for i in 0..DOF {
                     r[i] -= tc[i];
                 }
             }
-            next = mul_vec(&dinv[k], &r);
-            *yk = next;
+            *xk = r;
+            next = r;
         }
+    }
+}
+
+/// The products and the solve with AVX2 and FMA (x86-64-v3, detected at run time by pulp): a
+/// block's column is one 256-bit register, a block-vector product three fused multiply-adds.
+/// The same operations as the scalar code in another rounding (one per fused multiply-add).
+#[cfg(target_arch = "x86_64")]
+mod v3 {
+    use super::{BlockCyclicLu, BlockCyclicMat, Columns, DOF};
+    use pulp::{Simd, f64x4, x86::V3};
+
+    #[inline(always)]
+    fn load3(x: &[f64; DOF]) -> f64x4 {
+        f64x4(x[0], x[1], x[2], 0.0)
+    }
+
+    #[inline(always)]
+    fn store3(v: f64x4, x: &mut [f64; DOF]) {
+        *x = [v.0, v.1, v.2];
+    }
+
+    #[inline(always)]
+    fn column(c: &[f64; 4]) -> f64x4 {
+        pulp::bytemuck::cast(*c)
+    }
+
+    /// acc + b x, x given by its three entries.
+    #[inline(always)]
+    fn mul_acc(simd: V3, b: &Columns, x: [f64; DOF], acc: f64x4) -> f64x4 {
+        let acc = simd.mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x[0]), acc);
+        let acc = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x[1]), acc);
+        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x[2]), acc)
+    }
+
+    /// b x.
+    #[inline(always)]
+    fn mul(simd: V3, b: &Columns, x: f64x4) -> f64x4 {
+        let p = simd.mul_f64s(column(&b[0]), simd.splat_f64x4(x.0));
+        let p = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), p);
+        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), p)
+    }
+
+    /// acc - b x.
+    #[inline(always)]
+    fn mul_sub(simd: V3, b: &Columns, x: f64x4, acc: f64x4) -> f64x4 {
+        let acc = simd.negate_mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x.0), acc);
+        let acc = simd.negate_mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), acc);
+        simd.negate_mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), acc)
+    }
+
+    /// y += s (A x + B v) (or s A x without B).
+    pub(super) fn mul_add(
+        simd: V3,
+        s: f64,
+        a: &BlockCyclicMat,
+        x: &[f64],
+        b: Option<(&BlockCyclicMat, &[f64])>,
+        y: &mut [f64],
+    ) {
+        let (xs, _) = x.as_chunks::<DOF>();
+        let (ys, _) = y.as_chunks_mut::<DOF>();
+        match b {
+            None => simd.vectorize(Rows::<false> { simd, s, a: &a.cols, xs, b: &a.cols, vs: xs, ys }),
+            Some((b, v)) => {
+                simd.vectorize(Rows::<true> { simd, s, a: &a.cols, xs, b: &b.cols, vs: v.as_chunks::<DOF>().0, ys })
+            }
+        }
+    }
+
+    /// The block rows' products: y_i += s (A_i x + B_i v) for every block row i (without B
+    /// unless `PAIR`), x and v given by nodes. A struct rather than a closure, whose call the
+    /// compiler may leave out of line (outside the AVX2 context, every intrinsic then a call).
+    struct Rows<'a, const PAIR: bool> {
+        simd: V3,
+        s: f64,
+        a: &'a [[Columns; 3]],
+        xs: &'a [[f64; DOF]],
+        b: &'a [[Columns; 3]],
+        vs: &'a [[f64; DOF]],
+        ys: &'a mut [[f64; DOF]],
+    }
+
+    impl<const PAIR: bool> pulp::NullaryFnOnce for Rows<'_, PAIR> {
+        type Output = ();
+
+        #[inline(always)]
+        fn call(self) {
+            let Self { simd, s, a, xs, b, vs, ys } = self;
+            rows::<PAIR>(simd, s, a, xs, b, vs, ys)
+        }
+    }
+
+    /// [`Rows`]: the middle rows read their three neighbours through windows (no index checks).
+    #[inline(always)]
+    fn rows<const PAIR: bool>(
+        simd: V3,
+        s: f64,
+        a: &[[Columns; 3]],
+        xs: &[[f64; DOF]],
+        b: &[[Columns; 3]],
+        vs: &[[f64; DOF]],
+        ys: &mut [[f64; DOF]],
+    ) {
+        let n = ys.len();
+        assert!(n >= 2 && a.len() == n && xs.len() == n && (!PAIR || (b.len() == n && vs.len() == n)));
+        let sv = simd.splat_f64x4(s);
+        let (first, last) = (0, n - 1);
+        // (The calls are written out: a closure around them would not be inlined into this
+        // AVX2 context, and its intrinsics would become calls.)
+        let (vb, vx) = if PAIR { (b, vs) } else { (a, xs) };
+        row::<PAIR>(
+            simd,
+            sv,
+            &mut ys[first],
+            &a[first],
+            [&xs[last], &xs[first], &xs[1]],
+            &vb[first],
+            [&vx[last], &vx[first], &vx[1]],
+        );
+        let middle = ys[1..last].iter_mut().zip(&a[1..last]).zip(xs.windows(3));
+        if PAIR {
+            for (((yi, ka), x), (kb, v)) in middle.zip(b[1..last].iter().zip(vs.windows(3))) {
+                row::<PAIR>(simd, sv, yi, ka, [&x[0], &x[1], &x[2]], kb, [&v[0], &v[1], &v[2]]);
+            }
+        } else {
+            for ((yi, ka), x) in middle {
+                let x = [&x[0], &x[1], &x[2]];
+                row::<PAIR>(simd, sv, yi, ka, x, ka, x);
+            }
+        }
+        row::<PAIR>(
+            simd,
+            sv,
+            &mut ys[last],
+            &a[last],
+            [&xs[last - 1], &xs[last], &xs[first]],
+            &vb[last],
+            [&vx[last - 1], &vx[last], &vx[first]],
+        );
+    }
+
+    /// y_i += s (A_i x + B_i v) for one block row (s A_i x unless `PAIR`), s given as `sv`.
+    #[inline(always)]
+    fn row<const PAIR: bool>(
+        simd: V3,
+        sv: f64x4,
+        yi: &mut [f64; DOF],
+        ka: &[Columns; 3],
+        x: [&[f64; DOF]; 3],
+        kb: &[Columns; 3],
+        v: [&[f64; DOF]; 3],
+    ) {
+        let mut p = simd.splat_f64x4(0.0);
+        for o in 0..3 {
+            p = mul_acc(simd, &ka[o], *x[o], p);
+        }
+        if PAIR {
+            let mut q = simd.splat_f64x4(0.0);
+            for o in 0..3 {
+                q = mul_acc(simd, &kb[o], *v[o], q);
+            }
+            p = simd.add_f64s(p, q);
+        }
+        store3(simd.mul_add_f64x4(sv, p, load3(yi)), yi);
+    }
+
+    /// [`BlockCyclicLu::solve_in_place`].
+    pub(super) fn solve(simd: V3, lu: &BlockCyclicLu, x: &mut [f64]) {
+        simd.vectorize(
+            #[inline(always)]
+            || {
+                let last = lu.n - 1;
+                let (xs, _) = x.as_chunks_mut::<DOF>();
+                let (head, tail) = xs.split_at_mut(last);
+                // Forward: y_k = b_k - L_k y_{k-1} (L_0 = 0); y_{N-1} = b_{N-1} - sum_k G_k y_k;
+                // z_k = D'_k^-1 y_k into x_k (off the chain from y_{k-1} to y_k).
+                let mut y_last = load3(&tail[0]);
+                let mut prev = simd.splat_f64x4(0.0);
+                for (xk, f) in head.iter_mut().zip(&lu.nodes) {
+                    let y = mul_sub(simd, &f.l, prev, load3(xk));
+                    y_last = mul_sub(simd, &f.g, y, y_last);
+                    store3(mul(simd, &f.dinv, y), xk);
+                    prev = y;
+                }
+                // Backward: x_{N-1} = D'^-1 y_{N-1}; x_k = z_k - (D'^-1 E_k) x_{N-1} -
+                // (D'^-1 A(k,k+1)) x_{k+1} (zero for k = N - 2): three multiply-adds from x_{k+1}
+                // to x_k.
+                let x_last = mul(simd, &lu.dinv_last, y_last);
+                store3(x_last, &mut tail[0]);
+                let mut next = x_last;
+                for (xk, f) in head.iter_mut().zip(&lu.nodes).rev() {
+                    let r = mul_sub(simd, &f.de, x_last, load3(xk));
+                    next = mul_sub(simd, &f.dc, next, r);
+                    store3(next, xk);
+                }
+            },
+        )
     }
 }
 
@@ -362,36 +583,76 @@ mod tests {
         }
     }
 
+    /// Both kernels (AVX2 with FMA where the processor has them, and the scalar fallback) against
+    /// the CSC product, on dense non-symmetric blocks: products y += s (A x + B v) and solves.
     #[test]
-    fn planar_and_summed_products_equal_the_dense_one() {
-        let nodes = 7;
-        let layout = Arc::new(BlockCyclic::new(nodes));
-        let mut a = layout.zeros();
-        for i in 0..nodes {
-            for o in 0..3 {
-                let j = (i + nodes + o - 1) % nodes;
-                for (r, c) in [(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)] {
-                    a.values[layout.block(i, j)[DOF * r + c]] = ((i * 31 + o * 7 + r * 3 + c) % 13) as f64 - 6.0;
-                }
+    fn the_simd_and_scalar_kernels_agree_with_the_csc_product() {
+        for nodes in [3usize, 4, 5, 17, 128] {
+            let layout = Arc::new(BlockCyclic::new(nodes));
+            let (mut a, mut b) = (layout.zeros(), layout.zeros());
+            for (k, (p, q)) in a.values.iter_mut().zip(b.values.iter_mut()).enumerate() {
+                *p = ((k * 37 % 11) as f64 - 5.0) / 7.0;
+                *q = ((k * 53 % 17) as f64 - 8.0) / 3.0;
             }
+            for i in 0..3 * nodes {
+                a.add(i, i, 20.0);
+            }
+            let (ab, bb) = (BlockCyclicMat::from_csc(&layout, &a), BlockCyclicMat::from_csc(&layout, &b));
+            let dim = 3 * nodes;
+            let x: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.7).sin()).collect();
+            let v: Vec<f64> = (0..dim).map(|i| (i as f64 * 0.3).cos()).collect();
+            // Reference: y0 - 1.5 (A x + B v) by the CSC products.
+            let y0: Vec<f64> = (0..dim).map(|i| 1.0 + (i % 5) as f64).collect();
+            let (mut ax, mut bv) = (vec![0.0; dim], vec![0.0; dim]);
+            a.mul_vec(&x, &mut ax);
+            b.mul_vec(&v, &mut bv);
+            let reference: Vec<f64> = (0..dim).map(|i| y0[i] - 1.5 * (ax[i] + bv[i])).collect();
+            let single: Vec<f64> = (0..dim).map(|i| y0[i] - 1.5 * ax[i]).collect();
+            // |y| reaches about 60: a few ulp of that (measured <= 1.4e-14 on both paths).
+            let close = |y: &[f64], r: &[f64], what: &str| {
+                let err = y.iter().zip(r).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);
+                assert!(err < 5e-14, "N = {nodes}, {what}: error {err:e}");
+            };
+            let lu = BlockCyclicLu::factor(&ab).unwrap();
+            // (name, y += -1.5 (A x + B v), y += -1.5 A x, solve in place)
+            type Kernel<'a> = Box<dyn Fn(&mut [f64]) + 'a>;
+            let mut paths: Vec<(&str, Kernel, Kernel, Kernel)> = vec![(
+                "scalar",
+                Box::new(|y| BlockCyclicMat::mul_add_pair_scalar(-1.5, &ab, &x, &bb, &v, y)),
+                Box::new(|y| {
+                    let (xs, _) = x.as_chunks::<DOF>();
+                    ab.mul_add_scalar(-1.5, y, |i, o, j| mul_vec(&ab.rows[i][o], &xs[j]))
+                }),
+                Box::new(|y| lu.solve_in_place_scalar(y)),
+            )];
+            #[cfg(target_arch = "x86_64")]
+            if let Some(simd) = pulp::x86::V3::try_new() {
+                let (ab, bb, x, v, lu) = (&ab, &bb, &x, &v, &lu);
+                paths.push((
+                    "AVX2",
+                    Box::new(move |y| v3::mul_add(simd, -1.5, ab, x, Some((bb, v)), y)),
+                    Box::new(move |y| v3::mul_add(simd, -1.5, ab, x, None, y)),
+                    Box::new(move |y| v3::solve(simd, lu, y)),
+                ));
+            }
+            for (name, pair, one, solve) in &paths {
+                let mut y = y0.clone();
+                pair(&mut y);
+                close(&y, &reference, &format!("{name} A x + B v"));
+                let mut y = y0.clone();
+                one(&mut y);
+                close(&y, &single, &format!("{name} A x"));
+                // The solve recovers x from A x (measured <= 5.6e-16 for |x| <= 1).
+                let mut y = ax.clone();
+                solve(&mut y);
+                let err = y.iter().zip(&x).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);
+                assert!(err < 5e-15, "N = {nodes}, {name} solve: error {err:e}");
+            }
+            // The dispatching entry points are one of the two.
+            let mut y = y0.clone();
+            BlockCyclicMat::mul_add_pair(-1.5, &ab, &x, &bb, &v, &mut y);
+            close(&y, &reference, "dispatched A x + B v");
         }
-        let dense = BlockCyclicMat::from_csc(&layout, &a);
-        let planar = PlanarBlockCyclicMat::from_blocks(&dense).expect("planar structure");
-        let x: Vec<f64> = (0..3 * nodes).map(|i| (i as f64 * 0.7).sin()).collect();
-        let v: Vec<f64> = (0..3 * nodes).map(|i| (i as f64 * 0.3).cos()).collect();
-        let (mut y1, mut y2, mut y3) = (vec![1.0; 3 * nodes], vec![1.0; 3 * nodes], vec![1.0; 3 * nodes]);
-        dense.mul_add_vec(-2.0, &x, &mut y1);
-        planar.mul_add_vec(-2.0, &x, &mut y2);
-        // A few ulp of |y| ~ 50 (measured 0 and 4.4e-16).
-        assert!(y1.iter().zip(&y2).all(|(p, q)| (p - q).abs() < 5e-14), "planar product = dense product");
-        let sum: Vec<f64> = x.iter().zip(&v).map(|(p, q)| p + 0.5 * q).collect();
-        dense.mul_add_vec(1.5, &sum, &mut y1);
-        dense.mul_add_vec_sum(1.5, &x, 0.5, &v, &mut y3);
-        dense.mul_add_vec(-2.0, &x, &mut y3);
-        assert!(y1.iter().zip(&y3).all(|(p, q)| (p - q).abs() < 5e-14), "A (x + t v) without forming it");
-        // A block coupling rotation and displacement is not planar.
-        a.values[layout.block(3, 4)[DOF * 2]] = 1.0;
-        assert!(PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &a)).is_none());
     }
 
     /// Tiny (but regular) diagonal blocks under O(1) couplings: the unpivoted block elimination

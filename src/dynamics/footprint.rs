@@ -544,8 +544,8 @@ impl LinearSystem for FootprintRing {
     fn factorise(&self, mode: u8, a: f64, b: f64, c: f64) -> Result<Arc<dyn Solve>> {
         self.ring.factorise(mode, a, b, c)
     }
-    fn check_state(&self, u: &[f64], inputs: &RingInputs) -> Result<()> {
-        self.ring.check_state(u, inputs)
+    fn check_state(&self, u: &[f64], u_max: f64, inputs: &RingInputs) -> Result<()> {
+        self.ring.check_state(u, u_max, inputs)
     }
 
     fn outputs(&self, st: &IntegratorState<RingInputs>) -> FootprintOutputs {

@@ -304,7 +304,7 @@ impl<S: LinearSystem> Integrator<S> {
     pub fn set_inputs(&mut self, inputs: &S::Inputs) -> Result<()> {
         inputs.validate()?;
         if *inputs != self.state.inputs {
-            self.sys.check_state(&self.state.u, inputs)?;
+            self.sys.check_state(&self.state.u, crate::simd::max_abs(&self.state.u), inputs)?;
             self.jump_to(inputs);
         }
         Ok(())
@@ -427,8 +427,8 @@ impl<S: LinearSystem> Integrator<S> {
         let dt = self.canonical_step(dt);
         let mut mode = self.state.mode;
         for attempt in 0..2 {
-            self.trial(dt, next, mode)?;
-            self.sys.check_state(&self.u_new, next)?;
+            let u_max = self.trial(dt, next, mode)?;
+            self.sys.check_state(&self.u_new, u_max, next)?;
             let s = &self.state;
             let wanted = self.sys.mode_for(mode, &self.u_new, &self.v_new, next, &s.rates);
             if wanted == mode || attempt == 1 {
@@ -461,7 +461,18 @@ impl<S: LinearSystem> Integrator<S> {
     /// As dt tends to zero the matrix tends to (1 - alpha_m) M and every update adds a term of
     /// order dt to a value that is kept: no digit is lost (the displacement form divides the
     /// round-off of u by beta dt^2).
-    fn trial(&mut self, dt: f64, next: &S::Inputs, mode: u8) -> Result<()> {
+    ///
+    /// Returns max |u_i| of the new displacement (for [`LinearSystem::check_state`]). The loops
+    /// run on the processor's widest SIMD ([`crate::simd::vectorized`]).
+    fn trial(&mut self, dt: f64, next: &S::Inputs, mode: u8) -> Result<f64> {
+        crate::simd::vectorized(
+            #[inline(always)]
+            || self.trial_in(dt, next, mode),
+        )
+    }
+
+    #[inline(always)]
+    fn trial_in(&mut self, dt: f64, next: &S::Inputs, mode: u8) -> Result<f64> {
         let Weights { beta, gamma, alpha_m, alpha_f } = self.w;
         let slot = self.factor_for(dt, mode)?;
         let (wf, half_dt2) = (1.0 - alpha_f, 0.5 * dt * dt);
@@ -521,19 +532,32 @@ impl<S: LinearSystem> Integrator<S> {
             rates: &s.rates,
         };
         sys.end_of_step(&step, factor, rhs)?;
-        if !rhs.iter().all(|x| x.is_finite()) {
+        // Newmark updates from the new acceleration, values below FLUSH_BELOW made zeros, in one
+        // pass (four independent lanes, so that it vectorises) that also tests the acceleration
+        // (0 a is 0 for a finite a, NaN otherwise) and finds max |u| for the range check.
+        let (b2, g1) = (beta * dt * dt, gamma * dt);
+        let (mut nonfinite, mut u_max) = ([0.0f64; 4], [0.0f64; 4]);
+        let ((ac, ar), (uc, ur), (vc, vr)) =
+            (rhs.as_chunks_mut::<4>(), u_new.as_chunks_mut::<4>(), v_new.as_chunks_mut::<4>());
+        for ((a, u), v) in ac.iter_mut().zip(uc).zip(vc) {
+            let ai = a.map(flushed);
+            let un: [f64; 4] = std::array::from_fn(|l| flushed(u[l] + b2 * ai[l]));
+            let vn: [f64; 4] = std::array::from_fn(|l| flushed(v[l] + g1 * ai[l]));
+            nonfinite = std::array::from_fn(|l| nonfinite[l] + 0.0 * ai[l]);
+            u_max = std::array::from_fn(|l| crate::simd::max(u_max[l], un[l].abs()));
+            (*a, *u, *v) = (ai, un, vn);
+        }
+        for ((a, u), v) in ar.iter_mut().zip(ur).zip(vr) {
+            let ai = flushed(*a);
+            nonfinite[0] += 0.0 * ai;
+            (*a, *u, *v) = (ai, flushed(*u + b2 * ai), flushed(*v + g1 * ai));
+            u_max[0] = crate::simd::max(u_max[0], u.abs());
+        }
+        if nonfinite[0] + nonfinite[1] + nonfinite[2] + nonfinite[3] != 0.0 {
             return Err(Error::Linalg("time step produced a non-finite state".into()));
         }
-        // Newmark updates from the new acceleration; values below FLUSH_BELOW become zeros.
-        let (b2, g1) = (beta * dt * dt, gamma * dt);
-        for i in 0..n {
-            let ai = flushed(rhs[i]);
-            rhs[i] = ai;
-            u_new[i] = flushed(u_new[i] + b2 * ai);
-            v_new[i] = flushed(v_new[i] + g1 * ai);
-        }
         std::mem::swap(&mut self.a_new, &mut self.rhs);
-        Ok(())
+        Ok(u_max.into_iter().fold(0.0, crate::simd::max))
     }
 
     /// The canonical step size for a requested dt (see [`IntegratorState::steps`]).

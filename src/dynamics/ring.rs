@@ -5,11 +5,12 @@
 
 use std::sync::{Arc, Mutex};
 
-use super::block::{BlockCyclicLu, BlockCyclicMat, PlanarBlockCyclicMat};
+use super::block::{BlockCyclicLu, BlockCyclicMat};
 use super::system::{IntegratorState, LinearSystem, Signals, Solve};
 use crate::error::{Error, Result};
 use crate::ring::matrices::Matrices;
 use crate::ring::{frame, spec};
+use crate::simd;
 use crate::sparse::{CscMat, DOF, SparseLu};
 
 /// Rayleigh damping D = alphaM M + betaK K.
@@ -168,9 +169,6 @@ pub struct LinearRing {
     pub(crate) m_diag: Vec<f64>,
     pub(crate) c_blocks: BlockCyclicMat,
     pub(crate) k_blocks: BlockCyclicMat,
-    /// The gyroscopic C plus the mass-proportional damping alphaM M (planar blocks):
-    /// gyro_damped + betaK K = c_damped.
-    gyro_damped: PlanarBlockCyclicMat,
     /// Force per unit length per newton of base force (x, z): non-zero at node 0 only.
     pub(crate) base_unit: [[f64; 2]; 2],
     /// Force per unit length per metre of wheel-centre displacement (x, z).
@@ -245,11 +243,6 @@ impl LinearRing {
         let hub_my_static = dot(&g_my, &matrices.q_stationary);
         let c_blocks = BlockCyclicMat::from_csc(&layout, &c_damped);
         let k_blocks = BlockCyclicMat::from_csc(&layout, &matrices.K);
-        let gyro_damped = CscMat::linear_combination(&[(1.0, &matrices.C), (rayleigh.alpha_m, &matrices.M)]);
-        let gyro_damped = PlanarBlockCyclicMat::from_blocks(&BlockCyclicMat::from_csc(&layout, &gyro_damped))
-            .ok_or_else(|| {
-                Error::Linalg("the gyroscopic matrix couples displacements and rotations (75)-(76)".into())
-            })?;
         let r_dtheta = ring.params().R * ring.params().dtheta();
         let load = ring.params().F;
         let q_max = matrices.q_stationary.chunks_exact(DOF).fold(0.0f64, |m, q| m.max(q[0].abs()).max(q[1].abs()));
@@ -271,7 +264,6 @@ impl LinearRing {
             m_diag,
             c_blocks,
             k_blocks,
-            gyro_damped,
             base_unit,
             hub_unit_per_mass,
             c_hub_per_mass,
@@ -382,11 +374,9 @@ impl LinearSystem for LinearRing {
         y[0] += s * kc * x[0];
     }
 
-    /// (C + alphaM M + betaK K) v + K u as K (u + betaK v) + (C + alphaM M) v: one dense block
-    /// product and one of planar blocks (five entries per block) instead of two dense products.
+    /// K u + (C + alphaM M + betaK K) v in one pass over the block rows (both products at once).
     fn internal_force_add(&self, mode: u8, s: f64, u: &[f64], v: &[f64], y: &mut [f64]) {
-        self.k_blocks.mul_add_vec_sum(s, u, self.rayleigh.beta_k, v, y);
-        self.gyro_damped.mul_add_vec(s, v, y);
+        BlockCyclicMat::mul_add_pair(s, &self.k_blocks, u, &self.c_blocks, v, y);
         let (kc, cc) = self.contact_terms(mode);
         y[0] += s * (kc * u[0] + cc * v[0]);
     }
@@ -480,10 +470,9 @@ impl LinearSystem for LinearRing {
 
     /// The total deformation (stationary plus vibration, without the rigid translation by the
     /// wheel centre) must stay within R/2, the range of the linear sidewall springs (56).
-    fn check_state(&self, u: &[f64], inputs: &RingInputs) -> Result<()> {
+    fn check_state(&self, u: &[f64], u_max: f64, inputs: &RingInputs) -> Result<()> {
         let limit = 0.5 * self.matrices.ring.params().R;
         // Quick bound: |u - u_d + q| <= max |u| + |d| + max |q|.
-        let u_max = u.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if u_max + inputs.hub_x.abs() + inputs.hub_z.abs() + self.q_max <= limit {
             return Ok(());
         }
@@ -505,13 +494,11 @@ impl LinearSystem for LinearRing {
     fn outputs_lean(&self, st: &IntegratorState<RingInputs>) -> RingOutputs {
         let (u, v) = (&st.u[..], &st.v[..]);
         let bk = self.rayleigh.beta_k;
-        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
         let (dx, dz) = (st.inputs.hub_x + bk * st.rates.hub_x, st.inputs.hub_z + bk * st.rates.hub_z);
-        let hub = |k: usize| {
-            self.hub_static[k] + dot(&self.g[k], u) + bk * dot(&self.g[k], v)
-                - self.s_hub[k][0] * dx
-                - self.s_hub[k][1] * dz
-        };
+        // g . (u + betaK v) for the hub force rows (87) and the moment's, in one pass.
+        let rows = [&self.g[0][..], &self.g[1][..], &self.g_my[..]];
+        let [gx, gz, gm] = simd::dots_of_sum(rows, u, bk, v);
+        let hub = |k: usize, g: f64| self.hub_static[k] + g - self.s_hub[k][0] * dx - self.s_hub[k][1] * dz;
         let q = &self.matrices.q_stationary;
         let contact_force = match self.contact {
             Some(c) if st.mode == CLOSED => c.force(self.load, u, v, st.inputs.road_z, st.rates.road_z).max(0.0),
@@ -519,11 +506,11 @@ impl LinearSystem for LinearRing {
             None => self.load + st.inputs.base_fz,
         };
         RingOutputs {
-            hub_fx: hub(0),
-            hub_fz: hub(1),
+            hub_fx: hub(0, gx),
+            hub_fz: hub(1, gz),
             base_u: q[0] + u[0],
             base_w: q[1] + u[1],
-            hub_my: self.hub_my_static + dot(&self.g_my, u) + bk * dot(&self.g_my, v),
+            hub_my: self.hub_my_static + gm,
             energy: f64::NAN,
             contact_force,
         }
@@ -600,6 +587,16 @@ impl LinearRing {
             }
         }
         worst
+    }
+
+    /// An upper bound of [`LinearRing::deformation`] without the stationary part: max |u_i| +
+    /// |hubX| + |hubZ| (the translation fields' entries are components of unit vectors), m.
+    pub fn deformation_bound(&self, u: &[f64], inputs: &RingInputs) -> f64 {
+        let u_max = simd::vectorized(
+            #[inline(always)]
+            || simd::max_abs(u),
+        );
+        u_max + inputs.hub_x.abs() + inputs.hub_z.abs()
     }
 
     /// Mechanical energy of the vibration, J: (v'Mv + (u - u_d)'K(u - u_d)) / 2 R dtheta, with

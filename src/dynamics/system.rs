@@ -156,8 +156,9 @@ pub trait LinearSystem: Send + Sync + 'static {
         Ok(())
     }
     /// Rejects a trial state outside the model's range (the step then fails and the state is
-    /// left unchanged).
-    fn check_state(&self, _u: &[f64], _inputs: &Self::Inputs) -> Result<()> {
+    /// left unchanged). `u_max` >= max |u_i|, from a pass the caller makes anyway (the
+    /// integrator's Newmark update), for a quick bound.
+    fn check_state(&self, _u: &[f64], _u_max: f64, _inputs: &Self::Inputs) -> Result<()> {
         Ok(())
     }
 }

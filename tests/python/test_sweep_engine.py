@@ -145,13 +145,16 @@ def test_a_scheduler_and_two_workers_give_the_local_table_even_when_one_is_kille
 
 def test_an_interrupted_sweep_completes_with_resume_running_only_the_missing_runs(tmp_path):
     # 0.5 s per run: the sweep is interrupted at its third chunk of 32, measured 5.0 s before
-    # its last one. With 0.1 s runs that was 1.2 s, and once a loaded machine let the sweep
-    # finish before the interrupt arrived.
+    # its last one.
+    # The sweep gets SIGINT as from Ctrl-C: with its default disposition, whatever this process
+    # inherited (a background job of a non-interactive shell, as `nohup ... &` and some CI
+    # runners start the suite, has SIGINT ignored, and an ignored signal stays ignored in a
+    # child: Python then installs no KeyboardInterrupt handler, and the sweep ran to its end).
     spec_path = write_spec(tmp_path, duration=0.5)
     out = tmp_path / "results"
     cli = subprocess.Popen([str(VENV_BIN / "ringtire-sweep"), "run", str(spec_path), "--out", str(out),
                             "--workers", "2", "--chunk", "2"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                           start_new_session=True)
+                           start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         wait_for(lambda: parts(out) >= 3 or cli.poll() is not None, 120, "the first chunks")
         assert cli.poll() is None, "the sweep ended before it could be interrupted"

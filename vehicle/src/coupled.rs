@@ -290,10 +290,11 @@ impl LinearSystem for RingQuarterCar {
 
     /// The ring's deformation (without its rigid translation by the wheel centre zu) must stay
     /// within R/2, as for the ring alone.
-    fn check_state(&self, u: &[f64], inputs: &CoupledInputs) -> Result<()> {
+    /// (`u_max` bounds the whole state, hence the ring's part.)
+    fn check_state(&self, u: &[f64], u_max: f64, inputs: &CoupledInputs) -> Result<()> {
         let n = self.n_ring;
         let CoupledInputs { base_fx, base_fz, road_z } = *inputs;
-        self.ring.check_state(&u[..n], &RingInputs { base_fx, base_fz, hub_x: 0.0, hub_z: u[n + 1], road_z })
+        self.ring.check_state(&u[..n], u_max, &RingInputs { base_fx, base_fz, hub_x: 0.0, hub_z: u[n + 1], road_z })
     }
 
     fn outputs(&self, st: &IntegratorState<CoupledInputs>) -> CoupledOutputs {

@@ -8,7 +8,10 @@
 //!
 //! `cargo bench -p ringtire-cdylib --bench fmu_step` (criterion medians); with `COUNT=case`
 //! (`fmu-128-1`, `fmu-1024-100`, `library-128`, ...) the binary instead runs 0.1 s of simulated
-//! time of that case inside `measured_*` functions, for `scripts/callgrind-fmu-step`.
+//! time of that case inside `measured_*` functions, for `scripts/callgrind-fmu-step`; with
+//! `EXPORT=dir` it writes the library system's M, C (the damped gyroscopic matrix) and K in
+//! Matrix Market form, the base force's load vector and the displacement after 1100 steps, for
+//! `scripts/bench-scipy-newmark` (SciPy's `splu` Newmark on the same matrices).
 use std::hint::black_box;
 use std::sync::Arc;
 
@@ -102,7 +105,46 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// A matrix in Matrix Market coordinate form (1-based, general, real).
+fn matrix_market(a: &ringtire::sparse::CscMat<f64>) -> String {
+    let p = &a.pattern;
+    let mut out = format!("%%MatrixMarket matrix coordinate real general\n{} {} {}\n", p.dim(), p.dim(), p.nnz());
+    for j in 0..p.dim() {
+        for k in p.col_ptr()[j]..p.col_ptr()[j + 1] {
+            out += &format!("{} {} {:e}\n", p.row_idx()[k] + 1, j + 1, a.values[k]);
+        }
+    }
+    out
+}
+
+/// The systems of `library(nodes)` for an independent integrator (see the module documentation).
+fn export(dir: &std::path::Path) {
+    std::fs::create_dir_all(dir).expect("export folder");
+    for nodes in [128usize, 1024] {
+        let mut it = library(nodes);
+        let sys = it.system().clone();
+        let write = |name: &str, text: String| {
+            let (stem, ext) = name.split_once('.').expect("a file name with an extension");
+            std::fs::write(dir.join(format!("{stem}-{nodes}.{ext}")), text).expect("write")
+        };
+        write("M.mtx", matrix_market(&sys.matrices.M));
+        write("C.mtx", matrix_market(sys.damped_gyroscopic()));
+        write("K.mtx", matrix_market(&sys.matrices.K));
+        // The force per newton of base force (x, z) at the base node's (u, w).
+        let mut f = vec![0.0; sys.matrices.M.dim()];
+        f[..2].copy_from_slice(&sys.base_unit()[1]);
+        let lines = |x: &[f64]| x.iter().map(|v| format!("{v:e}\n")).collect::<String>();
+        write("f.txt", lines(&f));
+        measured_library(&mut it, 1100);
+        write("u.txt", lines(&it.state().u));
+    }
+}
+
 fn main() {
+    if let Ok(dir) = std::env::var("EXPORT") {
+        export(std::path::Path::new(&dir));
+        return;
+    }
     if let Ok(case) = std::env::var("COUNT") {
         // 0.1 s of simulated time after 100 warm-up steps (the first factorisation).
         let parts: Vec<&str> = case.split('-').collect();

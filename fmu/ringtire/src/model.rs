@@ -719,16 +719,20 @@ impl Model for RingTire {
         let running = self.integrator.as_mut().ok_or_else(|| ModelError::error("model not initialised"))?;
         let (value, d1) = (inputs(v), given(v, 1));
         let path = self.samples.path(t, &value, &d1, &given(v, 2), h, how);
-        let (factorised, max_step, (amplitude, node), radius) = each!(running, it => {
+        let (factorised, max_step, (amplitude, node), range) = each!(running, it => {
             let before = it.factorisations();
             it.advance_along(h, &path).map_err(error)?;
             let st = it.state();
             let ring = it.system().ring();
+            let range = AMPLITUDE_WARNING * ring.matrices.ring.params().R;
+            // The largest deformation, or a bound of it when that is below half the range (where
+            // the warning is only re-armed), which costs a tenth as much.
+            let bound = ring.deformation_bound(&st.u, &st.inputs);
             (
                 it.factorisations() != before,
                 it.max_step(),
-                ring.deformation(&st.u, &st.inputs, false),
-                ring.matrices.ring.params().R,
+                if bound <= 0.5 * range { (bound, 0) } else { ring.deformation(&st.u, &st.inputs, false) },
+                range,
             )
         });
         self.samples.record(t, &value, &d1);
@@ -745,7 +749,6 @@ impl Model for RingTire {
         }
         // The dynamics are linearised about the stationary state: say so once when the
         // vibration leaves the small-amplitude range.
-        let range = AMPLITUDE_WARNING * radius;
         if amplitude > range && !self.warned_amplitude {
             self.warned_amplitude = true;
             ctx.log(
