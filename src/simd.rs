@@ -3,6 +3,18 @@
 //! FMU's host may run on any x86-64, so nothing is compiled for a newer processor than the
 //! target's baseline: the wide code paths are chosen when the process runs.
 
+/// The AVX2 and FMA token where the processor has them, unless the environment variable
+/// `RINGTIRE_SIMD` is `scalar` (read once per process): the fallback kernels then run everywhere,
+/// to compare with them or to rule the wide ones out on a host. Every other value (or none)
+/// leaves the choice to the processor.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn avx2_fma() -> Option<pulp::x86::V3> {
+    static SCALAR: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let scalar = *SCALAR.get_or_init(|| std::env::var("RINGTIRE_SIMD").is_ok_and(|v| v.eq_ignore_ascii_case("scalar")));
+    if scalar { None } else { pulp::x86::V3::try_new() }
+}
+
 /// Runs `f` compiled for AVX2 and FMA where the processor has them (the loops inlined into it
 /// then use 256-bit registers), as it is elsewhere. The results are the same either way: the
 /// compiler never fuses a multiply and an add by itself, so only explicit FMA kernels (see
@@ -10,7 +22,7 @@
 #[inline(always)]
 pub fn vectorized<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
-    if let Some(simd) = pulp::x86::V3::try_new() {
+    if let Some(simd) = avx2_fma() {
         return simd.vectorize(f);
     }
     f()
@@ -37,7 +49,7 @@ pub fn dots_of_sum<const K: usize>(rows: [&[f64]; K], u: &[f64], t: f64, v: &[f6
     let n = u.len();
     assert!(v.len() == n && rows.iter().all(|r| r.len() == n), "vector lengths differ");
     #[cfg(target_arch = "x86_64")]
-    if let Some(simd) = pulp::x86::V3::try_new() {
+    if let Some(simd) = avx2_fma() {
         return simd.vectorize(v3::DotsOfSum { simd, rows, u, t, v });
     }
     let mut acc = [[0.0f64; 4]; K];

@@ -420,3 +420,39 @@ fn coupled_on_a_footprint_road() {
     assert!(err.contains("--footprint-road") && err.contains("--road"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `RINGTIRE_SIMD=scalar` runs the scalar fallback kernels (those of processors without AVX2 and
+/// FMA): a whole cleat run gives the same forces to round-off, amplified by a stable integration
+/// (measured 5e-15-4e-14 relative at 30 km/h; bound 1e-9), and, where this processor has AVX2
+/// and FMA, not the same bits (the variable took effect). (At 40 km/h this coarse ring, 64
+/// nodes, stops with the contact not settling, on both kernels alike.)
+#[test]
+fn the_scalar_fallback_kernels_give_the_same_cleat_run() {
+    let args = ["cleat", "--json", "--nodes", "64", "--speeds", "30", "--duration-after", "0.02", "--quiet"];
+    let run = |scalar: bool| -> Value {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_ringtire"));
+        cmd.args(args).env_remove("RINGTIRE_SIMD");
+        if scalar {
+            cmd.env("RINGTIRE_SIMD", "scalar");
+        }
+        let out = cmd.output().expect("run ringtire");
+        assert!(out.status.success(), "ringtire {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice::<Value>(&out.stdout).expect("JSON on stdout")["runs"][0].clone()
+    };
+    let (wide, scalar) = (run(false), run(true));
+    let keys = ["peak_fz_n", "peak_fz_increment_n", "fx_min_n", "fx_max_n"];
+    let mut differ = false;
+    for key in keys {
+        let (a, b) = (num(&wide, key), num(&scalar, key));
+        let rel = (a - b).abs() / a.abs();
+        eprintln!("{key}: {a} vs {b}, relative {rel:e}");
+        assert!(rel < 1e-9, "{key}: {a} (default kernels) vs {b} (scalar)");
+        differ |= a != b;
+    }
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        assert!(differ, "RINGTIRE_SIMD=scalar changed no bit: the fallback did not run");
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = differ;
+}

@@ -143,7 +143,7 @@ impl BlockCyclicMat {
     pub fn mul_add_vec(&self, s: f64, x: &[f64], y: &mut [f64]) {
         self.check_lengths(x, y);
         #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        if let Some(simd) = crate::simd::avx2_fma() {
             return v3::mul_add(simd, s, self, x, None, y);
         }
         let (xs, _) = x.as_chunks::<DOF>();
@@ -155,7 +155,7 @@ impl BlockCyclicMat {
         a.check_lengths(x, y);
         b.check_lengths(v, y);
         #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        if let Some(simd) = crate::simd::avx2_fma() {
             return v3::mul_add(simd, s, a, x, Some((b, v)), y);
         }
         Self::mul_add_pair_scalar(s, a, x, b, v, y);
@@ -303,7 +303,7 @@ impl BlockCyclicLu {
     pub fn solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(x.len(), DOF * self.n, "vector length must be 3 N");
         #[cfg(target_arch = "x86_64")]
-        if let Some(simd) = pulp::x86::V3::try_new() {
+        if let Some(simd) = crate::simd::avx2_fma() {
             return v3::solve(simd, self, x);
         }
         self.solve_in_place_scalar(x);
