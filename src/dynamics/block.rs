@@ -22,15 +22,6 @@ type Block = [[f64; DOF]; DOF];
 const ZERO: Block = [[0.0; DOF]; DOF];
 
 #[inline]
-fn mul_vec(b: &Block, x: &[f64; DOF]) -> [f64; DOF] {
-    [
-        b[0][0] * x[0] + b[0][1] * x[1] + b[0][2] * x[2],
-        b[1][0] * x[0] + b[1][1] * x[1] + b[1][2] * x[2],
-        b[2][0] * x[0] + b[2][1] * x[1] + b[2][2] * x[2],
-    ]
-}
-
-#[inline]
 fn mul(a: &Block, b: &Block) -> Block {
     let mut c = ZERO;
     for i in 0..DOF {
@@ -98,7 +89,12 @@ fn columns(b: &Block) -> Columns {
     std::array::from_fn(|c| [b[0][c], b[1][c], b[2][c], 0.0])
 }
 
-/// b x for a block by columns, row by row in the order of [`mul_vec`] (the same roundings).
+/// The block of a block by columns.
+fn block(c: &Columns) -> Block {
+    std::array::from_fn(|r| std::array::from_fn(|k| c[k][r]))
+}
+
+/// b x for a block by columns, row by row (b_r0 x_0 + b_r1 x_1 + b_r2 x_2).
 #[inline]
 fn mul_vec_columns(b: &Columns, x: &[f64; DOF]) -> [f64; DOF] {
     std::array::from_fn(|r| b[0][r] * x[0] + b[1][r] * x[1] + b[2][r] * x[2])
@@ -107,8 +103,7 @@ fn mul_vec_columns(b: &Columns, x: &[f64; DOF]) -> [f64; DOF] {
 /// A block-cyclic-tridiagonal matrix: block row i holds A(i, i-1), A(i, i), A(i, i+1).
 #[derive(Clone, Debug)]
 pub struct BlockCyclicMat {
-    rows: Vec<[Block; 3]>,
-    /// The same blocks by columns (for the products).
+    /// The blocks by columns.
     cols: Vec<[Columns; 3]>,
 }
 
@@ -116,7 +111,7 @@ impl BlockCyclicMat {
     /// Copies a matrix on the ring's pattern into dense blocks.
     pub fn from_csc(layout: &BlockCyclic, a: &CscMat<f64>) -> Self {
         let n = layout.nodes;
-        let rows: Vec<[Block; 3]> = (0..n)
+        let cols = (0..n)
             .map(|i| {
                 let mut blocks = [ZERO; 3];
                 for (o, blk) in blocks.iter_mut().enumerate() {
@@ -128,15 +123,14 @@ impl BlockCyclicMat {
                         }
                     }
                 }
-                blocks
+                blocks.each_ref().map(columns)
             })
             .collect();
-        let cols = rows.iter().map(|r| r.each_ref().map(columns)).collect();
-        Self { rows, cols }
+        Self { cols }
     }
 
     pub fn nodes(&self) -> usize {
-        self.rows.len()
+        self.cols.len()
     }
 
     /// y += s A x.
@@ -147,7 +141,7 @@ impl BlockCyclicMat {
             return v3::mul_add(simd, s, self, x, None, y);
         }
         let (xs, _) = x.as_chunks::<DOF>();
-        self.mul_add_scalar(s, y, |i, o, j| mul_vec(&self.rows[i][o], &xs[j]));
+        self.mul_add_scalar(s, y, |i, o, j| mul_vec_columns(&self.cols[i][o], &xs[j]));
     }
 
     /// y += s (A x + B v), in one pass over the rows (the internal forces K u + C v).
@@ -167,13 +161,13 @@ impl BlockCyclicMat {
         b.check_lengths(v, y);
         let ((xs, _), (vs, _)) = (x.as_chunks::<DOF>(), v.as_chunks::<DOF>());
         a.mul_add_scalar(s, y, |i, o, j| {
-            let (p, q) = (mul_vec(&a.rows[i][o], &xs[j]), mul_vec(&b.rows[i][o], &vs[j]));
+            let (p, q) = (mul_vec_columns(&a.cols[i][o], &xs[j]), mul_vec_columns(&b.cols[i][o], &vs[j]));
             [p[0] + q[0], p[1] + q[1], p[2] + q[2]]
         });
     }
 
     fn check_lengths(&self, x: &[f64], y: &[f64]) {
-        let n = self.rows.len();
+        let n = self.cols.len();
         assert!(x.len() == DOF * n && y.len() == DOF * n && n >= 2, "vector length must be 3 N");
     }
 
@@ -181,7 +175,7 @@ impl BlockCyclicMat {
     /// vectors (j = i - 1, i, i + 1 cyclically).
     #[inline]
     fn mul_add_scalar(&self, s: f64, y: &mut [f64], p: impl Fn(usize, usize, usize) -> [f64; DOF]) {
-        let n = self.rows.len();
+        let n = self.cols.len();
         let (ys, _) = y.as_chunks_mut::<DOF>();
         for (i, yi) in ys.iter_mut().enumerate() {
             let (prev, next) = (if i == 0 { n - 1 } else { i - 1 }, if i + 1 < n { i + 1 } else { 0 });
@@ -227,9 +221,9 @@ impl BlockCyclicLu {
             return Err(Error::Linalg("block cyclic LU needs at least 3 nodes".into()));
         }
         let last = n - 1;
-        let sub = |k: usize| a.rows[k][0]; // A(k, k-1)
-        let diag = |k: usize| a.rows[k][1];
-        let sup = |k: usize| a.rows[k][2]; // A(k, k+1)
+        let sub = |k: usize| block(&a.cols[k][0]); // A(k, k-1)
+        let diag = |k: usize| block(&a.cols[k][1]);
+        let sup = |k: usize| block(&a.cols[k][2]); // A(k, k+1)
         let singular = |k: usize| Error::Linalg(format!("block LU: singular pivot block at node {k}"));
         let mut dinv = Vec::with_capacity(n);
         let mut l = vec![ZERO; n];
@@ -289,7 +283,7 @@ impl BlockCyclicLu {
         let res = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         // A backward-stable solve leaves a residual of a few eps |A| |x|; allow element growth up
         // to about 1e5 before declaring the unpivoted elimination unfit.
-        let a_norm = a.rows.iter().flatten().fold(0.0f64, |m, b| m.max(max_abs(b)));
+        let a_norm = a.cols.iter().flatten().flatten().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
         let x_norm = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let bound = 1e-10 * (3.0 * DOF as f64 * a_norm * x_norm + 1.5);
         if res.is_finite() && res <= bound {
@@ -621,7 +615,7 @@ mod tests {
                 Box::new(|y| BlockCyclicMat::mul_add_pair_scalar(-1.5, &ab, &x, &bb, &v, y)),
                 Box::new(|y| {
                     let (xs, _) = x.as_chunks::<DOF>();
-                    ab.mul_add_scalar(-1.5, y, |i, o, j| mul_vec(&ab.rows[i][o], &xs[j]))
+                    ab.mul_add_scalar(-1.5, y, |i, o, j| mul_vec_columns(&ab.cols[i][o], &xs[j]))
                 }),
                 Box::new(|y| lu.solve_in_place_scalar(y)),
             )];
