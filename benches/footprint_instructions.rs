@@ -64,6 +64,10 @@ fn main() {
             Integrator::new(sys, Method::default(), DT, RingInputs::default(), 0.0).unwrap()
         };
         let mut flat = on_road(RoadCurve::flat());
+        // (past the first step, which factorises the effective matrix and forms G)
+        for _ in 0..100 {
+            flat.advance(DT, &RingInputs::default()).unwrap();
+        }
         let mut at_cleat = on_road(cleat);
         while (CLEAT - SPEED * at_cleat.time()) > 0.04 {
             at_cleat.advance(DT, &RingInputs::default()).unwrap();

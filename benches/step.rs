@@ -147,9 +147,38 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// The step's two largest parts alone (the time side of `scripts/callgrind-fmu-step`'s
+/// breakdown): the solve with the block-cyclic factors of the effective matrix, and the
+/// internal forces K u + (C + alphaM M + betaK K) v.
+fn parts(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step parts");
+    for nodes in [128usize, 1024] {
+        let sys = system(nodes);
+        let it = Integrator::new(sys.clone(), Method::default(), DT, RingInputs::default(), 0.0).unwrap();
+        let (a, b, c) = it.effective_weights(DT);
+        let factor = sys.factorise(0, a, b, c).unwrap();
+        let n = sys.dim();
+        let rhs: Vec<f64> = (0..n).map(|i| (0.37 * i as f64).sin()).collect();
+        let mut x = rhs.clone();
+        group.bench_with_input(BenchmarkId::new("block-cyclic solve", nodes), &nodes, |bch, _| {
+            bch.iter(|| {
+                x.copy_from_slice(&rhs);
+                factor.solve_in_place(&mut x).unwrap();
+            })
+        });
+        let u: Vec<f64> = (0..n).map(|i| 1e-6 * (0.37 * i as f64).sin()).collect();
+        let v: Vec<f64> = (0..n).map(|i| 1e-3 * (0.71 * i as f64).cos()).collect();
+        let mut y = vec![0.0; n];
+        group.bench_with_input(BenchmarkId::new("internal forces", nodes), &nodes, |bch, _| {
+            bch.iter(|| sys.internal_force_add(0, -1.0, &u, &v, &mut y))
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(30);
-    targets = bench
+    targets = bench, parts
 }
 criterion_main!(benches);

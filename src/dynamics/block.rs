@@ -12,7 +12,9 @@
 //!
 //! The products and the solve keep each block by columns, padded to four lanes: with AVX2 and
 //! FMA (chosen when the process runs) a block-vector product is three fused multiply-adds of
-//! 256-bit columns (`mod v3`); elsewhere the scalar kernels do the same operations.
+//! 256-bit columns (`mod v3`); elsewhere the scalar kernels do the same operations. The SIMD
+//! solve also keeps two-node products of the recurrences' blocks (P_k, Q_k), so that each pass
+//! runs as two interleaved chains of half the length (the scalar solve steps node by node).
 
 use crate::error::{Error, Result};
 use crate::sparse::{BlockCyclic, CscMat, DOF};
@@ -201,6 +203,14 @@ struct NodeFactors {
     dc: Columns,
     /// The inverse of the pivot block D'_k.
     dinv: Columns,
+    /// Two forward steps in one, P_k = L_k L_{k-1} (zero for k < 2): y_k = b_k - L_k b_{k-1} +
+    /// P_k y_{k-2}, for the SIMD solve's two interleaved chains (the scalar solve steps node by
+    /// node).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    p: Columns,
+    /// Two backward steps in one, Q_k = (D'^-1 A(k,k+1)) (D'^-1 A(k+1,k+2)) (zero for k > N - 4).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    q: Columns,
 }
 
 /// LU factors of a block-cyclic-tridiagonal matrix (see the module documentation).
@@ -258,13 +268,16 @@ impl BlockCyclicLu {
             dinv.push(di);
         }
         dinv.push(invert(&d_last).ok_or_else(|| singular(last))?);
+        let dc: Vec<Block> = (0..last).map(|k| mul(&dinv[k], &c[k])).collect();
         let nodes = (0..last)
             .map(|k| NodeFactors {
                 l: columns(&l[k]),
                 g: columns(&g[k]),
                 de: columns(&mul(&dinv[k], &e[k])),
-                dc: columns(&mul(&dinv[k], &c[k])),
+                dc: columns(&dc[k]),
                 dinv: columns(&dinv[k]),
+                p: columns(&if k >= 2 { mul(&l[k], &l[k - 1]) } else { ZERO }),
+                q: columns(&if k + 1 < last { mul(&dc[k], &dc[k + 1]) } else { ZERO }),
             })
             .collect();
         let lu = Self { n, nodes, dinv_last: columns(&dinv[last]) };
@@ -384,6 +397,53 @@ mod v3 {
         let p = simd.mul_f64s(column(&b[0]), simd.splat_f64x4(x.0));
         let p = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), p);
         simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), p)
+    }
+
+    /// acc + b x.
+    #[inline(always)]
+    fn add_mul(simd: V3, b: &Columns, x: f64x4, acc: f64x4) -> f64x4 {
+        let acc = simd.mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x.0), acc);
+        let acc = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), acc);
+        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), acc)
+    }
+
+    /// A vector's three entries, each broadcast to a register (the operands of a block-vector
+    /// product).
+    type Lanes = [f64x4; DOF];
+
+    #[inline(always)]
+    fn lanes(simd: V3, x: f64x4) -> Lanes {
+        [simd.splat_f64x4(x.0), simd.splat_f64x4(x.1), simd.splat_f64x4(x.2)]
+    }
+
+    /// The lanes of a vector in memory (broadcast loads, no shuffles).
+    #[inline(always)]
+    fn lanes_of(simd: V3, x: &[f64; DOF]) -> Lanes {
+        [simd.splat_f64x4(x[0]), simd.splat_f64x4(x[1]), simd.splat_f64x4(x[2])]
+    }
+
+    /// acc + b x, x by lanes.
+    #[inline(always)]
+    fn add_mul_lanes(simd: V3, b: &Columns, x: &Lanes, acc: f64x4) -> f64x4 {
+        let acc = simd.mul_add_f64x4(column(&b[0]), x[0], acc);
+        let acc = simd.mul_add_f64x4(column(&b[1]), x[1], acc);
+        simd.mul_add_f64x4(column(&b[2]), x[2], acc)
+    }
+
+    /// acc - b x, x by lanes.
+    #[inline(always)]
+    fn mul_sub_lanes(simd: V3, b: &Columns, x: &Lanes, acc: f64x4) -> f64x4 {
+        let acc = simd.negate_mul_add_f64x4(column(&b[0]), x[0], acc);
+        let acc = simd.negate_mul_add_f64x4(column(&b[1]), x[1], acc);
+        simd.negate_mul_add_f64x4(column(&b[2]), x[2], acc)
+    }
+
+    /// b x, x by lanes.
+    #[inline(always)]
+    fn mul_lanes(simd: V3, b: &Columns, x: &Lanes) -> f64x4 {
+        let p = simd.mul_f64s(column(&b[0]), x[0]);
+        let p = simd.mul_add_f64x4(column(&b[1]), x[1], p);
+        simd.mul_add_f64x4(column(&b[2]), x[2], p)
     }
 
     /// acc - b x.
@@ -510,7 +570,10 @@ mod v3 {
         store3(simd.mul_add_f64x4(sv, p, load3(yi)), yi);
     }
 
-    /// [`BlockCyclicLu::solve_in_place`].
+    /// [`BlockCyclicLu::solve_in_place`]. Each pass runs two interleaved chains (the even and
+    /// the odd nodes), each advancing two nodes by one block product, P_k or Q_k: the latency
+    /// of a block-vector product (a lane broadcast and three dependent multiply-adds) is paid
+    /// once per two nodes; the other products are off the chains.
     pub(super) fn solve(simd: V3, lu: &BlockCyclicLu, x: &mut [f64]) {
         simd.vectorize(
             #[inline(always)]
@@ -518,26 +581,31 @@ mod v3 {
                 let last = lu.n - 1;
                 let (xs, _) = x.as_chunks_mut::<DOF>();
                 let (head, tail) = xs.split_at_mut(last);
-                // Forward: y_k = b_k - L_k y_{k-1} (L_0 = 0); y_{N-1} = b_{N-1} - sum_k G_k y_k;
-                // z_k = D'_k^-1 y_k into x_k (off the chain from y_{k-1} to y_k).
+                let zero = simd.splat_f64x4(0.0);
+                // Forward: y_k = b_k - L_k y_{k-1} = (b_k - L_k b_{k-1}) + P_k y_{k-2} (L_0 = 0,
+                // P_0 = P_1 = 0); y_{N-1} = b_{N-1} - sum_k G_k y_k, the products G_k y_k off its
+                // chain; z_k = D'_k^-1 y_k into x_k.
                 let mut y_last = load3(&tail[0]);
-                let mut prev = simd.splat_f64x4(0.0);
+                let (mut b_prev, mut y1, mut y2) = ([zero; DOF], [zero; DOF], [zero; DOF]);
                 for (xk, f) in head.iter_mut().zip(&lu.nodes) {
-                    let y = mul_sub(simd, &f.l, prev, load3(xk));
-                    y_last = mul_sub(simd, &f.g, y, y_last);
-                    store3(mul(simd, &f.dinv, y), xk);
-                    prev = y;
+                    let b = lanes_of(simd, xk);
+                    let y = add_mul_lanes(simd, &f.p, &y2, mul_sub_lanes(simd, &f.l, &b_prev, load3(xk)));
+                    let y = lanes(simd, y);
+                    y_last = simd.sub_f64s(y_last, mul_lanes(simd, &f.g, &y));
+                    store3(mul_lanes(simd, &f.dinv, &y), xk);
+                    (b_prev, y2, y1) = (b, y1, y);
                 }
-                // Backward: x_{N-1} = D'^-1 y_{N-1}; x_k = z_k - (D'^-1 E_k) x_{N-1} -
-                // (D'^-1 A(k,k+1)) x_{k+1} (zero for k = N - 2): three multiply-adds from x_{k+1}
-                // to x_k.
+                // Backward: x_{N-1} = D'^-1 y_{N-1}; r_k = z_k - (D'^-1 E_k) x_{N-1}; x_k = r_k -
+                // (D'^-1 A(k,k+1)) x_{k+1} = (r_k - (D'^-1 A(k,k+1)) r_{k+1}) + Q_k x_{k+2} (the
+                // products with zero for k = N - 2, Q_k = 0 for k > N - 4).
                 let x_last = mul(simd, &lu.dinv_last, y_last);
                 store3(x_last, &mut tail[0]);
-                let mut next = x_last;
+                let (mut r_next, mut x1, mut x2) = (zero, zero, zero);
                 for (xk, f) in head.iter_mut().zip(&lu.nodes).rev() {
                     let r = mul_sub(simd, &f.de, x_last, load3(xk));
-                    next = mul_sub(simd, &f.dc, next, r);
-                    store3(next, xk);
+                    let x = add_mul(simd, &f.q, x2, mul_sub(simd, &f.dc, r_next, r));
+                    store3(x, xk);
+                    (r_next, x2, x1) = (r, x1, x);
                 }
             },
         )
@@ -636,7 +704,7 @@ mod tests {
                 let mut y = y0.clone();
                 one(&mut y);
                 close(&y, &single, &format!("{name} A x"));
-                // The solve recovers x from A x (measured <= 5.6e-16 for |x| <= 1).
+                // The solve recovers x from A x (measured <= 6.7e-16 for |x| <= 1).
                 let mut y = ax.clone();
                 solve(&mut y);
                 let err = y.iter().zip(&x).map(|(p, q)| (p - q).abs()).fold(0.0f64, f64::max);

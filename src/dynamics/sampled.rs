@@ -44,6 +44,10 @@ const SECANT_MATCH: f64 = 1e-6;
 /// of its own for the extrapolation.
 const VANISHING: f64 = 1e-3;
 
+/// Most input signals of a system (checked when [`InputSamples::path`] is compiled for it): a
+/// step's input path is built on the stack, without allocation.
+const MAX_SIGNALS: usize = 8;
+
 /// How an input without derivatives is continued over a step (see the module documentation).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Extrapolation {
@@ -120,7 +124,10 @@ impl<I: Signals> InputSamples<I> {
     /// The path over the step of h seconds from the sample `value` at time `t`, with the
     /// derivatives `d1`, `d2` given there (one entry per signal).
     pub fn path(&self, t: f64, value: &I, d1: &Given, d2: &Given, h: f64, how: Extrapolation) -> InputPath<I> {
-        let n = I::NAMES.len();
+        let n = const {
+            assert!(I::NAMES.len() <= MAX_SIGNALS, "at most MAX_SIGNALS input signals");
+            I::NAMES.len()
+        };
         assert!(d1.len() == n && d2.len() == n, "one derivative (or None) per input signal");
         // Intervals back to the previous samples and their values, the first `known` of `back`
         // (only samples strictly in the past count; a sample a vanishing interval ago stands for
@@ -137,13 +144,12 @@ impl<I: Signals> InputSamples<I> {
             known += 1;
         }
         let [(h1, x1), (h2, x2)] = back;
-        let mut c1 = vec![0.0; n];
-        let mut c2 = vec![0.0; n];
-        for k in 0..n {
+        // The path's first and second derivatives of signal k.
+        let rates = |k: usize| -> (f64, f64) {
             let x = value.get(k);
             if d1[k].is_some() || d2[k].is_some() {
-                c1[k] = d1[k].unwrap_or(0.0);
-                c2[k] = match (d2[k], d1[k]) {
+                let c1 = d1[k].unwrap_or(0.0);
+                let c2 = match (d2[k], d1[k]) {
                     (Some(g), _) => g,
                     (None, Some(g)) if known >= 1 && self.past_d1[k].is_finite() => {
                         let (g1, x1) = (self.past_d1[k], x1.get(k));
@@ -160,8 +166,9 @@ impl<I: Signals> InputSamples<I> {
                     }
                     _ => 0.0,
                 };
-                continue;
+                return (c1, c2);
             }
+            let (mut c1, mut c2) = (0.0, 0.0);
             match how {
                 Extrapolation::Quadratic if known == 2 => {
                     // Newton's form through (t - h1 - h2, t - h1, t): x + s tau + c tau (tau + h1) / 2.
@@ -171,24 +178,28 @@ impl<I: Signals> InputSamples<I> {
                     // count as equal.)
                     if h <= h1.min(h2) * (1.0 + 1e-9) {
                         // The parabola itself: its rate at t, and its second derivative.
-                        (c1[k], c2[k]) = (slope + 0.5 * curvature * h1, curvature);
+                        (c1, c2) = (slope + 0.5 * curvature * h1, curvature);
                     } else {
                         // Followed over at most the shortest interval, then spread as a constant
                         // slope over the longer step.
                         let tau = h1.min(h2);
-                        c1[k] = (slope * tau + 0.5 * curvature * tau * (tau + h1)) / h;
+                        c1 = (slope * tau + 0.5 * curvature * tau * (tau + h1)) / h;
                     }
                 }
                 Extrapolation::Linear | Extrapolation::Quadratic if known >= 1 => {
-                    c1[k] = (x - x1.get(k)) / h1 * h.min(h1) / h;
+                    c1 = (x - x1.get(k)) / h1 * h.min(h1) / h;
                 }
                 _ => {}
             }
-            if !(c1[k].is_finite() && c2[k].is_finite()) {
-                (c1[k], c2[k]) = (0.0, 0.0);
-            }
-        }
-        InputPath { value: *value, d1: I::from_fn(|k| c1[k]), d2: I::from_fn(|k| c2[k]) }
+            if c1.is_finite() && c2.is_finite() { (c1, c2) } else { (0.0, 0.0) }
+        };
+        let mut second = [0.0; MAX_SIGNALS];
+        let d1 = I::from_fn(|k| {
+            let (c1, c2) = rates(k);
+            second[k] = c2;
+            c1
+        });
+        InputPath { value: *value, d1, d2: I::from_fn(|k| second[k]) }
     }
 
     /// The interval from the most recent sample to `t`, if there is one before `t`.

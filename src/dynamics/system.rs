@@ -184,7 +184,7 @@ pub struct EndOfStep<'a, I: Signals> {
 }
 
 /// The state of the integrator: everything needed to continue a run bit for bit.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct IntegratorState<I: Signals> {
     pub time: f64,
     pub u: Vec<f64>,
@@ -204,4 +204,32 @@ pub struct IntegratorState<I: Signals> {
     /// relative of one of them is taken as that one (master clocks drift by a few ULPs). Part of
     /// the state, so that a restored run picks the same step sizes bit for bit.
     pub steps: Vec<f64>,
+}
+
+/// Clone, with a `clone_from` that copies into the vectors already there (the derived one
+/// would allocate new ones): the integrator's backup before a step of several sub-steps is
+/// taken without allocating.
+impl<I: Signals> Clone for IntegratorState<I> {
+    fn clone(&self) -> Self {
+        let Self { time, u, v, a, inputs, rates, mode, steps } = self;
+        Self {
+            time: *time,
+            u: u.clone(),
+            v: v.clone(),
+            a: a.clone(),
+            inputs: *inputs,
+            rates: *rates,
+            mode: *mode,
+            steps: steps.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        let Self { time, u, v, a, inputs, rates, mode, steps } = source;
+        (self.time, self.inputs, self.rates, self.mode) = (*time, *inputs, *rates, *mode);
+        self.u.clone_from(u);
+        self.v.clone_from(v);
+        self.a.clone_from(a);
+        self.steps.clone_from(steps);
+    }
 }

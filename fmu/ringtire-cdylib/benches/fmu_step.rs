@@ -8,7 +8,8 @@
 //!
 //! `cargo bench -p ringtire-cdylib --bench fmu_step` (criterion medians); with `COUNT=case`
 //! (`fmu-128-1`, `fmu-1024-100`, `library-128`, ...) the binary instead runs 0.1 s of simulated
-//! time of that case inside `measured_*` functions, for `scripts/callgrind-fmu-step`; with
+//! time of that case inside `measured_*` functions (after a warm-up outside them, which
+//! factorises), for `scripts/callgrind-fmu-step`; with
 //! `EXPORT=dir` it writes the library system's M, C (the damped gyroscopic matrix) and K in
 //! Matrix Market form, the base force's load vector and the displacement after 1100 steps, for
 //! `scripts/bench-scipy-newmark` (SciPy's `splu` Newmark on the same matrices).
@@ -146,7 +147,8 @@ fn main() {
         return;
     }
     if let Ok(case) = std::env::var("COUNT") {
-        // 0.1 s of simulated time after 100 warm-up steps (the first factorisation).
+        // 0.1 s of simulated time after 100 warm-up steps (the first factorisation), which are not
+        // counted.
         let parts: Vec<&str> = case.split('-').collect();
         let nodes: usize =
             parts.get(1).and_then(|n| n.parse().ok()).expect("COUNT=fmu-<nodes>-<substeps> or library-<nodes>");
@@ -155,12 +157,13 @@ fn main() {
             "fmu" => {
                 let substeps: u32 = parts.get(2).and_then(|n| n.parse().ok()).expect("substeps");
                 let mut m = Master::new(&fmu(), nodes as i32, substeps);
-                measured_fmu(&mut m, (100 / substeps as usize).max(1));
+                // (the warm-up, outside the measured_* functions callgrind counts in)
+                (0..(100 / substeps as usize).max(1)).for_each(|_| _ = m.step());
                 measured_fmu(&mut m, total / substeps as usize)
             }
             "library" => {
                 let mut it = library(nodes);
-                measured_library(&mut it, 100);
+                (0..100).for_each(|_| _ = library_step(&mut it));
                 measured_library(&mut it, total)
             }
             other => panic!("COUNT={other}: fmu-<nodes>-<substeps> or library-<nodes>"),
