@@ -16,7 +16,8 @@
 //! The step is accepted when the residual stands for less than 1e-5 of the tread layer in
 //! displacement; then a = a0 + A^-1 E (phi - phi_s), from the columns of A^-1 E kept with G for a
 //! small ring, else one more solve. No factorisation of the full matrix after the first step of
-//! a step size, whatever the active set; no allocation in a step once its vectors have grown.
+//! a step size, whatever the active set; no allocation in a step or in its outputs once their
+//! vectors have grown (`fmu/ringtire-cdylib/tests/no_allocation.rs`).
 #![allow(non_snake_case)]
 
 use std::sync::{Arc, Mutex, RwLock};
@@ -86,6 +87,8 @@ struct Workspace {
     held: Held,
     psi: Vec<f64>,
     y: Vec<f64>,
+    /// The penetration profile of [`FootprintRing::contact_length`].
+    profile: Vec<(f64, f64)>,
 }
 
 /// Per step size: G = E' A^-1 E, the block of A^-1 on the candidate dofs, row-major (`g`) and
@@ -268,15 +271,16 @@ impl FootprintRing {
         }
     }
 
-    /// The contact points of the candidate elements at time t for the vibration (u, v).
-    pub fn contacts(&self, t: f64, u: &[f64], v: &[f64]) -> Vec<PointForce> {
+    /// The contact points of the candidate elements at time t for the vibration (u, v), into
+    /// `out` (cleared first).
+    pub fn contacts(&self, t: f64, u: &[f64], v: &[f64], out: &mut Vec<PointForce>) {
         let (g, q) = (&self.state.geometry, &self.state.q);
         let total = |i: usize| {
             let a = g.node_vector(q, i);
             let b = g.node_vector(u, i);
             [a[0] + b[0], a[1] + b[1]]
         };
-        let mut out = Vec::new();
+        out.clear();
         self.state.footprint().contacts_with(
             g,
             &self.road(),
@@ -284,9 +288,25 @@ impl FootprintRing {
             &total,
             &|i| g.node_vector(v, i),
             &self.elements,
-            &mut out,
+            out,
         );
-        out
+    }
+
+    /// The total contact force on the ring (x, z) at time t for the vibration (u, v), N.
+    pub fn contact_force(&self, t: f64, u: &[f64], v: &[f64]) -> [f64; 2] {
+        self.with_workspace(|ws| {
+            self.contacts(t, u, v, &mut ws.contacts);
+            footprint::total_force(&self.state.geometry, &ws.contacts)
+        })
+    }
+
+    /// Runs `f` in a workspace from the pool (taken and given back: its vectors keep their
+    /// capacity, so that a step and its outputs allocate nothing once they have grown).
+    fn with_workspace<R>(&self, f: impl FnOnce(&mut Workspace) -> R) -> R {
+        let mut ws = self.spare.lock().unwrap_or_else(|e| e.into_inner()).pop().unwrap_or_default();
+        let result = f(&mut ws);
+        self.spare.lock().unwrap_or_else(|e| e.into_inner()).push(ws);
+        result
     }
 
     /// The loaded radius at time t with the wheel centre moved by the inputs: its height above
@@ -308,18 +328,21 @@ impl FootprintRing {
             [a[0] + b[0], a[1] + b[1]]
         };
         let radius = 4.0 * g.offset + self.state.deflection().abs();
-        let mut profile = Vec::with_capacity(self.elements.len() * g.points);
-        for &l in &self.elements {
-            let (a, b) = g.element_nodes(l);
-            let (dl, dr) = (total(a), total(b));
-            for k in 0..g.points {
-                let x = g.position(l * g.points + k, dl, dr);
-                let (s, z) = (placement.s + x[0], placement.height + x[1]);
-                profile.push((x[0], road.closest(s, z, radius).map_or(-radius, |c| g.offset - c.distance)));
+        self.with_workspace(|ws| {
+            let profile = &mut ws.profile;
+            profile.clear();
+            for &l in &self.elements {
+                let (a, b) = g.element_nodes(l);
+                let (dl, dr) = (total(a), total(b));
+                for k in 0..g.points {
+                    let x = g.position(l * g.points + k, dl, dr);
+                    let (s, z) = (placement.s + x[0], placement.height + x[1]);
+                    profile.push((x[0], road.closest(s, z, radius).map_or(-radius, |c| g.offset - c.distance)));
+                }
             }
-        }
-        profile.sort_by(|a, b| a.0.total_cmp(&b.0));
-        crate::contact::stationary::patch_length(&profile)
+            profile.sort_by(|a, b| a.0.total_cmp(&b.0));
+            crate::contact::stationary::patch_length(profile)
+        })
     }
 
     /// G for the step `dt` of the system factorised in `factor`, of dimension `n` (the ring's
@@ -555,12 +578,15 @@ impl LinearSystem for FootprintRing {
 
     fn outputs_lean(&self, st: &IntegratorState<RingInputs>) -> FootprintOutputs {
         let mut ring = self.ring.outputs_lean(st);
-        let contacts = self.contacts(st.time, &st.u, &st.v);
         let g = &self.state.geometry;
-        let contact_force = footprint::total_force(g, &contacts);
+        let (contact_force, active_points, max_penetration) = self.with_workspace(|ws| {
+            let contacts = &mut ws.contacts;
+            self.contacts(st.time, &st.u, &st.v, contacts);
+            let max_penetration = contacts.iter().fold(0.0f64, |m, f| m.max(f.penetration));
+            (footprint::total_force(g, contacts), contacts.len(), max_penetration)
+        });
         ring.contact_force = contact_force[1];
-        let max_penetration = contacts.iter().fold(0.0f64, |m, f| m.max(f.penetration));
-        FootprintOutputs { ring, contact_force, active_points: contacts.len(), max_penetration }
+        FootprintOutputs { ring, contact_force, active_points, max_penetration }
     }
 
     fn end_of_step(&self, step: &EndOfStep<'_, RingInputs>, factor: &dyn Solve, a: &mut [f64]) -> Result<()> {
@@ -588,10 +614,7 @@ impl FootprintRing {
             ));
         }
         let data = self.step_data(step.dt, factor, a.len(), scale)?;
-        let mut ws = self.spare.lock().unwrap_or_else(|e| e.into_inner()).pop().unwrap_or_default();
-        let result = self.contact_step(step, &data, &mut ws, factor, a, scale);
-        self.spare.lock().unwrap_or_else(|e| e.into_inner()).push(ws);
-        result
+        self.with_workspace(|ws| self.contact_step(step, &data, ws, factor, a, scale))
     }
 
     /// The contact iteration of [`FootprintRing::end_of_step_in`] in the vectors `ws`.
@@ -625,6 +648,7 @@ impl FootprintRing {
             held,
             psi,
             y,
+            profile: _,
         } = ws;
         held.valid = false;
         for v in [&mut *phi, &mut *trial_phi, &mut *rho, &mut *rho_try, &mut *dphi, &mut *a_try] {

@@ -307,8 +307,7 @@ impl LinearSystem for RingQuarterCar {
         let g_z = &ring.hub_force_rows()[1];
         let hub_fz = ring.hub_static()[1] + dot(g_z, u) + bk * dot(g_z, v) - ring.s_hub_zz() * (zu + bk * vzu);
         let contact_force = if let Some(f) = &self.footprint {
-            let contacts = f.contacts(st.time, u, v);
-            ringtire::contact::footprint::total_force(&f.state.geometry, &contacts)[1]
+            f.contact_force(st.time, u, v)[1]
         } else if st.mode == CLOSED {
             self.contact().force(ring.load(), &st.u, &st.v, st.inputs.road_z, st.rates.road_z).max(0.0)
         } else {
