@@ -383,30 +383,6 @@ mod v3 {
         pulp::bytemuck::cast(*c)
     }
 
-    /// acc + b x, x given by its three entries.
-    #[inline(always)]
-    fn mul_acc(simd: V3, b: &Columns, x: [f64; DOF], acc: f64x4) -> f64x4 {
-        let acc = simd.mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x[0]), acc);
-        let acc = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x[1]), acc);
-        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x[2]), acc)
-    }
-
-    /// b x.
-    #[inline(always)]
-    fn mul(simd: V3, b: &Columns, x: f64x4) -> f64x4 {
-        let p = simd.mul_f64s(column(&b[0]), simd.splat_f64x4(x.0));
-        let p = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), p);
-        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), p)
-    }
-
-    /// acc + b x.
-    #[inline(always)]
-    fn add_mul(simd: V3, b: &Columns, x: f64x4, acc: f64x4) -> f64x4 {
-        let acc = simd.mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x.0), acc);
-        let acc = simd.mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), acc);
-        simd.mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), acc)
-    }
-
     /// A vector's three entries, each broadcast to a register (the operands of a block-vector
     /// product).
     type Lanes = [f64x4; DOF];
@@ -446,12 +422,28 @@ mod v3 {
         simd.mul_add_f64x4(column(&b[2]), x[2], p)
     }
 
+    /// acc + b x, x given by its three entries.
+    #[inline(always)]
+    fn mul_acc(simd: V3, b: &Columns, x: [f64; DOF], acc: f64x4) -> f64x4 {
+        add_mul_lanes(simd, b, &lanes_of(simd, &x), acc)
+    }
+
+    /// b x.
+    #[inline(always)]
+    fn mul(simd: V3, b: &Columns, x: f64x4) -> f64x4 {
+        mul_lanes(simd, b, &lanes(simd, x))
+    }
+
+    /// acc + b x.
+    #[inline(always)]
+    fn add_mul(simd: V3, b: &Columns, x: f64x4, acc: f64x4) -> f64x4 {
+        add_mul_lanes(simd, b, &lanes(simd, x), acc)
+    }
+
     /// acc - b x.
     #[inline(always)]
     fn mul_sub(simd: V3, b: &Columns, x: f64x4, acc: f64x4) -> f64x4 {
-        let acc = simd.negate_mul_add_f64x4(column(&b[0]), simd.splat_f64x4(x.0), acc);
-        let acc = simd.negate_mul_add_f64x4(column(&b[1]), simd.splat_f64x4(x.1), acc);
-        simd.negate_mul_add_f64x4(column(&b[2]), simd.splat_f64x4(x.2), acc)
+        mul_sub_lanes(simd, b, &lanes(simd, x), acc)
     }
 
     /// y += s (A x + B v) (or s A x without B).
